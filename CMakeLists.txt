@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(pfwheel VERSION 0.1.0 LANGUAGES CXX C)
+
+# ---- Options (project-prefixed, see CMakePresets.json) ----------------------
+option(PFW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(PFW_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(PFW_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# ---- Dependencies: Debian bookworm packages only -----------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Bullet REQUIRED)
+# Debian's BulletConfig.cmake gives paths relative to BULLET_ROOT_DIR: wrap them
+# in an imported target so the rig (and only the rig) links it cleanly.
+add_library(pfw_bullet INTERFACE)
+target_include_directories(pfw_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+foreach(lib ${BULLET_LIBRARIES})
+  find_library(PFW_BULLET_${lib} NAMES ${lib} PATHS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} REQUIRED)
+  target_link_libraries(pfw_bullet INTERFACE ${PFW_BULLET_${lib}})
+endforeach()
+
+# ---- Common compile flags ----------------------------------------------------
+add_library(pfw_flags INTERFACE)
+target_compile_options(pfw_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # Bitwise determinism: the compiler may not fuse a*b+c into an FMA on its own
+  # (the result would then depend on the target and optimisation level).
+  -ffp-contract=off)
+if(PFW_WARNINGS_AS_ERRORS)
+  target_compile_options(pfw_flags INTERFACE -Werror)
+endif()
+if(PFW_SANITIZE)
+  target_compile_options(pfw_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(pfw_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- Code version (git describe) baked into every output file ----------------
+find_package(Git QUIET)
+add_custom_target(pfw_version_header
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/pfw/version.hpp
+          -DGIT=${GIT_EXECUTABLE} -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/pfw/version.hpp)
+
+add_subdirectory(kernels)
+add_subdirectory(src)
+
+if(PFW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,13 @@
+# Shared include root and flags for everything under src/.
+add_library(pfw_common INTERFACE)
+target_include_directories(pfw_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(pfw_common INTERFACE pfw_flags)
+add_dependencies(pfw_common pfw_version_header)
+
+# Dependencies point one way along the data flow:
+#   kernels -> core -> io -> cli ;  ident -> io -> cli
+add_subdirectory(core)
+add_subdirectory(ident)
+add_subdirectory(io)
+add_subdirectory(cli)

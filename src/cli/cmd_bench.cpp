@@ -1,0 +1,10 @@
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.hpp"
+
+namespace pfw::cli {
+void register_bench(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("bench", "(not yet implemented)");
+  sub->callback([&exit_code] { exit_code = 1; });
+}
+}  // namespace pfw::cli

@@ -1,0 +1,33 @@
+// pfwheel: discrete-element simulator of a particle-filled wheel.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "common/input_error.hpp"
+#include "pfw/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pfwheel: discrete-element simulator of a particle-filled wheel "
+               "and its rolling drop test"};
+  app.set_version_flag("--version", std::string("pfwheel ") + pfw::kVersion);
+  app.require_subcommand(1);
+  int exit_code = pfw::kExitOk;
+  pfw::cli::register_run(app, exit_code);
+  pfw::cli::register_bench(app, exit_code);
+  pfw::cli::register_identify(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 gives 0 for --help/--version; any flag error is bad input.
+    const int rc = app.exit(e);
+    return rc == 0 ? pfw::kExitOk : pfw::kExitBadInput;
+  } catch (const pfw::InputError& e) {
+    std::cerr << "pfwheel: error: " << e.what() << "\n";
+    return pfw::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "pfwheel: internal error: " << e.what() << "\n";
+    return pfw::kExitFailure;
+  }
+  return exit_code;
+}

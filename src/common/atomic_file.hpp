@@ -1,0 +1,33 @@
+#pragma once
+// Write-then-rename: an output file appears whole or not at all, so a run that
+// is killed or refused never leaves a half-written result behind.
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace pfw {
+
+// Temporary sibling of `final_path` (same directory, so rename is atomic).
+inline std::filesystem::path temp_path_for(const std::filesystem::path& final_path) {
+  return final_path.parent_path() / ("." + final_path.filename().string() + ".partial");
+}
+
+// Publishes a finished temporary file under its final name.
+inline void publish(const std::filesystem::path& tmp, const std::filesystem::path& final_path) {
+  std::filesystem::rename(tmp, final_path);
+}
+
+// Writes a whole text file atomically.
+inline void write_text_atomic(const std::filesystem::path& final_path, const std::string& text) {
+  const auto tmp = temp_path_for(final_path);
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
+    f << text;
+    if (!f.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  publish(tmp, final_path);
+}
+
+}  // namespace pfw
