@@ -1,3 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# Each area adds its own test executables in its subfolder.
+# /usr/bin/python3 is Debian's interpreter with numpy/scipy/h5py; the first
+# python3 on PATH may be another one without them.
+set(PFW_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/scipy/h5py")
+
+# Each area owns its subfolder and adds its own test executables there.
+foreach(area kernels core io ident cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
