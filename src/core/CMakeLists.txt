@@ -1,2 +1,9 @@
-add_library(pfw_core STATIC core_placeholder.cpp)
+add_library(pfw_core STATIC
+  materials.cpp
+  neighbour_grid.cpp
+  particles.cpp
+  scene.cpp
+  simulation.cpp
+  time_step.cpp
+  walls.cpp)
 target_link_libraries(pfw_core PUBLIC pfw_common pfw_kernels OpenMP::OpenMP_CXX)

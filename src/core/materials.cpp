@@ -1,0 +1,44 @@
+#include "core/materials.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "pfw/kernels/restitution_calibration.hpp"
+#include "pfw/kernels/viscoelastic_damping.hpp"
+
+namespace pfw {
+
+MaterialTable::MaterialTable(const std::vector<MaterialConfig>& materials,
+                             const ContactConfig& contact)
+    : materials_(materials) {
+  const std::size_t n = materials_.size();
+  pairs_.resize(n * n);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < n; ++b) {
+      const MaterialConfig& m1 = materials_[a];
+      const MaterialConfig& m2 = materials_[b];
+      PairProperties p;
+      p.e_eff_pa = 1.0 / ((1.0 - m1.poisson_ratio * m1.poisson_ratio) / m1.youngs_modulus_pa +
+                          (1.0 - m2.poisson_ratio * m2.poisson_ratio) / m2.youngs_modulus_pa);
+      p.g_eff_pa = 1.0 / (2.0 * (2.0 - m1.poisson_ratio) * (1.0 + m1.poisson_ratio) / m1.youngs_modulus_pa +
+                          2.0 * (2.0 - m2.poisson_ratio) * (1.0 + m2.poisson_ratio) / m2.youngs_modulus_pa);
+      p.restitution = std::sqrt(m1.restitution * m2.restitution);
+      p.mu = std::sqrt(m1.sliding_friction * m2.sliding_friction);
+      p.mu_r = contact.rolling == RollingModel::none
+                   ? 0.0 : std::sqrt(m1.rolling_friction * m2.rolling_friction);
+      p.beta_n = contact.normal_damping == NormalDampingModel::tsuji
+                     ? k::tsuji_beta(p.restitution)
+                     : k::exact_restitution_beta(p.restitution);
+      p.beta_t = contact.tangential_damping_factor * p.beta_n;
+      pairs_[a * n + b] = p;
+    }
+  }
+}
+
+int MaterialTable::index_of(const std::string& name) const {
+  for (std::size_t i = 0; i < materials_.size(); ++i)
+    if (materials_[i].name == name) return static_cast<int>(i);
+  throw std::out_of_range("no material named '" + name + "'");
+}
+
+}  // namespace pfw

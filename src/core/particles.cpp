@@ -1,0 +1,30 @@
+#include "core/particles.hpp"
+
+namespace pfw {
+
+namespace {
+template <class T>
+void apply(std::vector<T>& v, const std::vector<std::size_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+}  // namespace
+
+void Particles::resize(std::size_t n) {
+  id.resize(n); species.resize(n);
+  for (auto* v : {&radius_m, &mass_kg, &inv_mass_per_kg, &inv_inertia_per_kg_m2, &x_m, &y_m, &z_m,
+                  &vx_mps, &vy_mps, &vz_mps, &wx_radps, &wy_radps, &wz_radps, &fx_n, &fy_n, &fz_n,
+                  &tx_nm, &ty_nm, &tz_nm})
+    v->resize(n, 0.0);
+}
+
+void Particles::permute(const std::vector<std::size_t>& order) {
+  apply(id, order); apply(species, order);
+  for (auto* v : {&radius_m, &mass_kg, &inv_mass_per_kg, &inv_inertia_per_kg_m2, &x_m, &y_m, &z_m,
+                  &vx_mps, &vy_mps, &vz_mps, &wx_radps, &wy_radps, &wz_radps, &fx_n, &fy_n, &fz_n,
+                  &tx_nm, &ty_nm, &tz_nm})
+    apply(*v, order);
+}
+
+}  // namespace pfw

@@ -1,0 +1,343 @@
+#include "core/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "pfw/kernels/integrator.hpp"
+
+namespace pfw {
+
+namespace {
+constexpr std::size_t kPairBlock = 4096;      // fixed block sizes: reductions in
+constexpr std::size_t kParticleBlock = 1024;  // block order are thread-count independent
+
+std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
+}  // namespace
+
+Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTable materials,
+                       SimulationParams params)
+    : parts_(std::move(particles)), walls_(std::move(walls)), mats_(std::move(materials)), p_(params) {
+  if (p_.step_s <= 0.0) throw std::invalid_argument("Simulation: time step must be positive");
+  for (const Wall& w : walls_) any_mesh_ |= (w.kind == WallKind::mesh);
+  for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
+  wall_slots_.assign(parts_.size() * kWallSlots, WallSlot{});
+  last_loads_.assign(walls_.size(), WallLoad{});
+  for (Wall& w : walls_) w.place(0.0);
+  rebuild();
+  refresh();
+}
+
+void Simulation::refresh() {
+  pair_forces();
+  particle_pass(false);
+  reduce();
+}
+
+void Simulation::step() {
+  kick_drift();
+  time_s_ = static_cast<double>(step_ + 1) * p_.step_s;  // no accumulated round-off
+  for (Wall& w : walls_) w.place(time_s_);
+  if (needs_rebuild()) rebuild();
+  pair_forces();
+  particle_pass(true);
+  reduce();
+  ++step_;
+}
+
+void Simulation::kick_drift() {
+  Particles& q = parts_;
+  const double dt = p_.step_s;
+  const std::size_t n = q.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = q.inv_mass_per_kg[i], ii = q.inv_inertia_per_kg_m2[i];
+    q.vx_mps[i] = k::half_kick(q.vx_mps[i], q.fx_n[i] * im, dt);
+    q.vy_mps[i] = k::half_kick(q.vy_mps[i], q.fy_n[i] * im, dt);
+    q.vz_mps[i] = k::half_kick(q.vz_mps[i], q.fz_n[i] * im, dt);
+    q.wx_radps[i] = k::half_kick(q.wx_radps[i], q.tx_nm[i] * ii, dt);
+    q.wy_radps[i] = k::half_kick(q.wy_radps[i], q.ty_nm[i] * ii, dt);
+    q.wz_radps[i] = k::half_kick(q.wz_radps[i], q.tz_nm[i] * ii, dt);
+    q.x_m[i] = k::drift(q.x_m[i], q.vx_mps[i], dt);
+    q.y_m[i] = k::drift(q.y_m[i], q.vy_mps[i], dt);
+    q.z_m[i] = k::drift(q.z_m[i], q.vz_mps[i], dt);
+  }
+}
+
+bool Simulation::needs_rebuild() const {
+  const std::size_t n = parts_.size();
+  double max2 = 0.0;  // max is order-independent: safe to reduce across threads
+#pragma omp parallel for schedule(static) reduction(max : max2)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = parts_.x_m[i] - xref_[i], dy = parts_.y_m[i] - yref_[i], dz = parts_.z_m[i] - zref_[i];
+    max2 = std::max(max2, dx * dx + dy * dy + dz * dz);
+  }
+  const double dmax = std::sqrt(max2);
+  // A pair can close by at most twice the largest displacement.
+  if (2.0 * dmax > p_.skin_m) return true;
+  if (any_mesh_) {
+    double wmax = 0.0;
+    for (const Wall& w : walls_)
+      if (w.kind == WallKind::mesh) wmax = std::max(wmax, w.max_displacement_m(build_time_s_, time_s_));
+    if (dmax + wmax > p_.skin_m) return true;
+  }
+  return false;
+}
+
+void Simulation::rebuild() {
+  const std::size_t n = parts_.size();
+  // 1. Keep the history of the contacts that are touching now.
+  struct Carried { std::uint32_t i, j; k::ContactHistory h; };
+  std::vector<Carried> carried;
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pair_touch_[k]) carried.push_back({pairs_.i[k], pairs_.j[k], pair_hist_[k]});
+
+  // 2. Bin; every sort_every_builds builds, re-sort the particles by cell.
+  const double cell = 2.0 * rmax_m_ + p_.skin_m;
+  grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell);
+  if (p_.sort_every_builds > 0 && builds_ % p_.sort_every_builds == 0) {
+    const std::vector<std::size_t> order = grid_.spatial_order();
+    std::vector<std::uint32_t> new_of_old(n);
+    for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+    parts_.permute(order);
+    std::vector<WallSlot> slots(wall_slots_.size());
+    for (std::size_t k = 0; k < n; ++k)
+      std::copy_n(wall_slots_.begin() + static_cast<long>(order[k] * kWallSlots), kWallSlots,
+                  slots.begin() + static_cast<long>(k * kWallSlots));
+    wall_slots_.swap(slots);
+    for (Carried& c : carried) {
+      std::uint32_t a = new_of_old[c.i], b = new_of_old[c.j];
+      if (a > b) {  // roles swap: the history is i's relative to j, so it flips
+        std::swap(a, b);
+        c.h.tangential_m = -c.h.tangential_m;
+        c.h.rolling_nm = -c.h.rolling_nm;
+      }
+      c.i = a; c.j = b;
+    }
+    std::sort(carried.begin(), carried.end(),
+              [](const Carried& u, const Carried& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
+    grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell);
+  }
+
+  // 3. New half list, sorted by (i, j).
+  grid_.build_pairs(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), parts_.radius_m.data(), n,
+                    p_.skin_m, pairs_);
+  const std::size_t np = pairs_.size();
+  pair_hist_.assign(np, k::ContactHistory{});
+  pair_touch_.assign(np, 0);
+  pair_force_.assign(np, PairForce{});
+
+  // 4. Carry the history over by a merge of the two sorted lists. Every
+  // touching pair is within reach, so each carried contact is found.
+  std::size_t k = 0;
+  for (const Carried& c : carried) {
+    while (k < np && (pairs_.i[k] < c.i || (pairs_.i[k] == c.i && pairs_.j[k] < c.j))) ++k;
+    if (k < np && pairs_.i[k] == c.i && pairs_.j[k] == c.j) {
+      pair_hist_[k] = c.h;
+      pair_touch_[k] = 1;
+    }
+  }
+
+  // 5. Transpose: the pairs in which each particle is j, in ascending k.
+  jfirst_.assign(n + 1, 0);
+  for (std::size_t q = 0; q < np; ++q) ++jfirst_[pairs_.j[q] + 1];
+  for (std::size_t p = 0; p < n; ++p) jfirst_[p + 1] += jfirst_[p];
+  jpairs_.resize(np);
+  std::vector<std::uint32_t> fill(jfirst_.begin(), jfirst_.end() - 1);
+  for (std::size_t q = 0; q < np; ++q) jpairs_[fill[pairs_.j[q]]++] = static_cast<std::uint32_t>(q);
+
+  // 6. Mesh candidates and the reference positions.
+  if (any_mesh_)
+    build_mesh_candidates(walls_, parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(),
+                          parts_.radius_m.data(), n, p_.skin_m, mesh_cand_);
+  xref_ = parts_.x_m; yref_ = parts_.y_m; zref_ = parts_.z_m;
+  build_time_s_ = time_s_;
+  ++builds_;
+}
+
+void Simulation::pair_forces() {
+  const Particles& q = parts_;
+  const std::size_t np = pairs_.size();
+  const std::size_t nb = blocks(np, kPairBlock);
+  pair_block_sums_.assign(nb, Sums{});
+  const double dt = p_.step_s;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Sums s;
+    const std::size_t k1 = std::min(np, (b + 1) * kPairBlock);
+    for (std::size_t kk = b * kPairBlock; kk < k1; ++kk) {
+      const std::uint32_t i = pairs_.i[kk], j = pairs_.j[kk];
+      const k::Vec3 pi{q.x_m[i], q.y_m[i], q.z_m[i]}, pj{q.x_m[j], q.y_m[j], q.z_m[j]};
+      const double ri = q.radius_m[i], rj = q.radius_m[j];
+      const k::ContactGeom g = k::sphere_sphere(pi, ri, pj, rj);
+      if (g.overlap_m <= 0.0) {
+        if (pair_touch_[kk]) {  // contact ended: its history and force go
+          pair_touch_[kk] = 0;
+          pair_hist_[kk] = k::ContactHistory{};
+          pair_force_[kk] = PairForce{};
+        }
+        continue;
+      }
+      pair_touch_[kk] = 1;
+      const k::Vec3 wi{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
+      const k::Vec3 wj{q.wx_radps[j], q.wy_radps[j], q.wz_radps[j]};
+      const double li = ri - 0.5 * g.overlap_m, lj = rj - 0.5 * g.overlap_m;  // lever arms
+      // Velocity of i relative to j at the contact point.
+      const k::Vec3 v_rel = k::Vec3{q.vx_mps[i] - q.vx_mps[j], q.vy_mps[i] - q.vy_mps[j], q.vz_mps[i] - q.vz_mps[j]} -
+                            k::cross(li * wi + lj * wj, g.normal);
+      const double mi = q.mass_kg[i], mj = q.mass_kg[j];
+      const k::ContactCoeffs c = mats_.coeffs(q.species[i], q.species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
+      const k::ContactOut o = k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], dt);
+      const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
+      pair_force_[kk] = PairForce{o.force_n, -li * nxf + o.rolling_torque_nm, -lj * nxf - o.rolling_torque_nm};
+      s.elastic_n += o.elastic_normal_j; s.elastic_t += o.elastic_tangential_j; s.elastic_r += o.elastic_rolling_j;
+      s.diss_n += o.dissipated_normal_j; s.diss_t += o.dissipated_tangential_damping_j;
+      s.diss_f += o.dissipated_friction_j; s.diss_r += o.dissipated_rolling_j;
+      ++s.contacts;
+    }
+    pair_block_sums_[b] = s;
+  }
+}
+
+void Simulation::particle_pass(bool kick) {
+  Particles& q = parts_;
+  const std::size_t n = q.size();
+  const std::size_t nb = blocks(n, kParticleBlock);
+  const std::size_t nw = walls_.size();
+  part_block_sums_.assign(nb, Sums{});
+  part_block_loads_.assign(nb * nw, WallLoad{});
+  const double dt = p_.step_s;
+  const k::Vec3 grav = p_.gravity_mps2;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Sums s;
+    WallLoad* loads = part_block_loads_.data() + b * nw;
+    const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
+    for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
+      const double m = q.mass_kg[i], r = q.radius_m[i];
+      k::Vec3 f = m * grav, t{};
+      // Pairs: as i, then as j, each in ascending pair order.
+      for (std::uint32_t kk = pairs_.first[i]; kk < pairs_.first[i + 1]; ++kk) {
+        f += pair_force_[kk].force_on_i_n;
+        t += pair_force_[kk].torque_on_i_nm;
+      }
+      for (std::uint32_t e = jfirst_[i]; e < jfirst_[i + 1]; ++e) {
+        const PairForce& pf = pair_force_[jpairs_[e]];
+        f -= pf.force_on_i_n;
+        t += pf.torque_on_j_nm;
+      }
+      // Walls.
+      if (nw > 0) {
+        const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
+        const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
+        const k::Vec3 w{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
+        WallHit hits[kWallSlots];
+        const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits, kWallSlots);
+        WallSlot* slots = wall_slots_.data() + i * kWallSlots;
+        WallSlot next[kWallSlots];
+        for (int h = 0; h < nh; ++h) {
+          const WallHit& hit = hits[h];
+          next[h].wall = hit.wall;
+          next[h].element = hit.element;
+          for (int o = 0; o < kWallSlots; ++o)
+            if (slots[o].wall == hit.wall && slots[o].element == hit.element) { next[h].history = slots[o].history; break; }
+          const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
+          const double lever = r - 0.5 * hit.geom.overlap_m;
+          const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
+          const k::Vec3 v_wall = wall.motion.velocity_at(cpt);
+          const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
+          const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
+          const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
+                                                      next[h].history, dt);
+          f += o.force_n;
+          t += -lever * k::cross(hit.geom.normal, o.force_tangential_n) + o.rolling_torque_nm;
+          WallLoad& L = loads[hit.wall];
+          const k::Vec3 rel = cpt - wall.motion.axis_point_m;
+          const k::Vec3 tw = k::cross(rel, -o.force_n) - o.rolling_torque_nm;
+          L.force_n[0] -= o.force_n.x; L.force_n[1] -= o.force_n.y; L.force_n[2] -= o.force_n.z;
+          L.torque_nm[0] += tw.x; L.torque_nm[1] += tw.y; L.torque_nm[2] += tw.z;
+          s.elastic_n += o.elastic_normal_j; s.elastic_t += o.elastic_tangential_j; s.elastic_r += o.elastic_rolling_j;
+          s.diss_n += o.dissipated_normal_j; s.diss_t += o.dissipated_tangential_damping_j;
+          s.diss_f += o.dissipated_friction_j; s.diss_r += o.dissipated_rolling_j;
+          s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
+          ++s.contacts;
+        }
+        for (int h = 0; h < kWallSlots; ++h) slots[h] = h < nh ? next[h] : WallSlot{};
+      }
+      q.fx_n[i] = f.x; q.fy_n[i] = f.y; q.fz_n[i] = f.z;
+      q.tx_nm[i] = t.x; q.ty_nm[i] = t.y; q.tz_nm[i] = t.z;
+      if (kick) {
+        const double im = q.inv_mass_per_kg[i], ii = q.inv_inertia_per_kg_m2[i];
+        q.vx_mps[i] = k::half_kick(q.vx_mps[i], f.x * im, dt);
+        q.vy_mps[i] = k::half_kick(q.vy_mps[i], f.y * im, dt);
+        q.vz_mps[i] = k::half_kick(q.vz_mps[i], f.z * im, dt);
+        q.wx_radps[i] = k::half_kick(q.wx_radps[i], t.x * ii, dt);
+        q.wy_radps[i] = k::half_kick(q.wy_radps[i], t.y * ii, dt);
+        q.wz_radps[i] = k::half_kick(q.wz_radps[i], t.z * ii, dt);
+      }
+    }
+    part_block_sums_[b] = s;
+  }
+}
+
+void Simulation::reduce() {
+  Sums tot, walls_only;
+  auto add = [](Sums& a, const Sums& b) {
+    a.elastic_n += b.elastic_n; a.elastic_t += b.elastic_t; a.elastic_r += b.elastic_r;
+    a.diss_n += b.diss_n; a.diss_t += b.diss_t; a.diss_f += b.diss_f; a.diss_r += b.diss_r;
+    a.work_walls += b.work_walls; a.contacts += b.contacts;
+  };
+  for (const Sums& s : pair_block_sums_) add(tot, s);
+  const std::int64_t pair_contacts = tot.contacts;
+  for (const Sums& s : part_block_sums_) add(walls_only, s);
+  add(tot, walls_only);
+  ledger_.dissipated_normal_damping_j += tot.diss_n;
+  ledger_.dissipated_tangential_damping_j += tot.diss_t;
+  ledger_.dissipated_sliding_friction_j += tot.diss_f;
+  ledger_.dissipated_rolling_j += tot.diss_r;
+  ledger_.work_by_walls_j += tot.work_walls;
+  last_ = tot;
+  last_.contacts = pair_contacts;
+  last_wall_contacts_ = walls_only.contacts;
+  const std::size_t nw = walls_.size();
+  for (std::size_t w = 0; w < nw; ++w) {
+    WallLoad L;
+    for (std::size_t b = 0; b < part_block_sums_.size(); ++b) {
+      const WallLoad& x = part_block_loads_[b * nw + w];
+      for (int d = 0; d < 3; ++d) { L.force_n[static_cast<std::size_t>(d)] += x.force_n[static_cast<std::size_t>(d)];
+                                    L.torque_nm[static_cast<std::size_t>(d)] += x.torque_nm[static_cast<std::size_t>(d)]; }
+    }
+    last_loads_[w] = L;
+  }
+}
+
+EnergyLedger Simulation::energy() const {
+  EnergyLedger e = ledger_;
+  const Particles& q = parts_;
+  // Serial, in slot order: a diagnostic, computed only when sampled.
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double m = q.mass_kg[i];
+    e.kinetic_translational_j += 0.5 * m * (q.vx_mps[i] * q.vx_mps[i] + q.vy_mps[i] * q.vy_mps[i] + q.vz_mps[i] * q.vz_mps[i]);
+    e.kinetic_rotational_j += 0.5 / q.inv_inertia_per_kg_m2[i] *
+                              (q.wx_radps[i] * q.wx_radps[i] + q.wy_radps[i] * q.wy_radps[i] + q.wz_radps[i] * q.wz_radps[i]);
+    e.potential_gravity_j -= m * (p_.gravity_mps2.x * q.x_m[i] + p_.gravity_mps2.y * q.y_m[i] + p_.gravity_mps2.z * q.z_m[i]);
+  }
+  e.elastic_normal_j = last_.elastic_n;
+  e.elastic_tangential_j = last_.elastic_t;
+  e.elastic_rolling_j = last_.elastic_r;
+  return e;
+}
+
+SeriesSample Simulation::sample() const {
+  SeriesSample s;
+  s.step = step_;
+  s.time_s = time_s_;
+  s.energy = energy();
+  s.particle_contacts = last_.contacts;
+  s.wall_contacts = last_wall_contacts_;
+  s.wall_loads = last_loads_;
+  return s;
+}
+
+}  // namespace pfw

@@ -1,0 +1,109 @@
+#pragma once
+// The DEM step pipeline. One step of velocity Verlet:
+//   1. half kick + drift of every particle        (parallel over particles)
+//   2. walls placed at the new time
+//   3. neighbour rebuild if any particle moved half the skin (or a mesh wall
+//      and a particle together moved a full skin) since the last build
+//   4. particle-particle contact forces, one pair at a time (parallel over
+//      pairs); each pair writes only its own slot, so there are no races
+//   5. per particle: wall contacts, gather of its pairs' forces in a fixed
+//      order, gravity, second half kick      (parallel over particles)
+//   6. energy and wall-load sums reduced in fixed blocks, in block order
+// Every reduction and every list has an order fixed by the data, never by
+// the threads, so a run is bitwise identical at any thread count.
+#include <cstdint>
+#include <vector>
+
+#include "core/diagnostics.hpp"
+#include "core/materials.hpp"
+#include "core/neighbour_grid.hpp"
+#include "core/particles.hpp"
+#include "core/walls.hpp"
+#include "pfw/kernels/contact_law.hpp"
+
+namespace pfw {
+
+struct SimulationParams {
+  double step_s = 0;
+  double skin_m = 0;
+  int sort_every_builds = 10;
+  k::Vec3 gravity_mps2;
+};
+
+class Simulation {
+public:
+  Simulation(Particles particles, std::vector<Wall> walls, MaterialTable materials,
+             SimulationParams params);
+
+  void step();
+  void advance(std::int64_t steps) { for (std::int64_t s = 0; s < steps; ++s) step(); }
+
+  double time_s() const { return time_s_; }
+  std::int64_t steps_done() const { return step_; }
+  double step_s() const { return p_.step_s; }
+  const Particles& particles() const { return parts_; }
+  Particles& mutable_particles() { return parts_; }  // for tests that set states
+  const std::vector<Wall>& walls() const { return walls_; }
+  std::int64_t neighbour_builds() const { return builds_; }
+  std::size_t pair_list_size() const { return pairs_.size(); }
+
+  // Energies (states at the end of the last step, running integrals since
+  // the start), contact counts and wall loads of the last step.
+  SeriesSample sample() const;
+  EnergyLedger energy() const;
+
+  // Recomputes forces at the current state (after tests edit particles).
+  void refresh();
+
+private:
+  struct PairForce {  // what pair k applies to its two particles
+    k::Vec3 force_on_i_n, torque_on_i_nm, torque_on_j_nm;
+  };
+  struct WallSlot {   // wall contact history of a particle
+    int wall = -1, element = 0;
+    k::ContactHistory history;
+  };
+  static constexpr int kWallSlots = 6;
+  struct Sums {       // one block's contributions to the step totals
+    double elastic_n = 0, elastic_t = 0, elastic_r = 0;
+    double diss_n = 0, diss_t = 0, diss_f = 0, diss_r = 0, work_walls = 0;
+    std::int64_t contacts = 0;
+  };
+
+  void kick_drift();
+  bool needs_rebuild() const;
+  void rebuild();
+  void pair_forces();
+  void particle_pass(bool kick);
+  void reduce();
+
+  Particles parts_;
+  std::vector<Wall> walls_;
+  MaterialTable mats_;
+  SimulationParams p_;
+  double time_s_ = 0;
+  std::int64_t step_ = 0;
+
+  NeighbourGrid grid_;
+  PairList pairs_;
+  std::vector<k::ContactHistory> pair_hist_;
+  std::vector<std::uint8_t> pair_touch_;
+  std::vector<PairForce> pair_force_;
+  std::vector<std::uint32_t> jfirst_, jpairs_;  // pairs in which p is j (CSR)
+  std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
+  MeshCandidates mesh_cand_;
+  std::vector<double> xref_, yref_, zref_;      // positions at the last build
+  double build_time_s_ = 0;
+  std::int64_t builds_ = 0;
+  bool any_mesh_ = false;
+  double rmax_m_ = 0;
+
+  std::vector<Sums> pair_block_sums_, part_block_sums_;
+  std::vector<WallLoad> part_block_loads_;      // walls_.size() per particle block
+  EnergyLedger ledger_;                         // running integrals
+  Sums last_;                                   // states of the last step
+  std::int64_t last_wall_contacts_ = 0;
+  std::vector<WallLoad> last_loads_;
+};
+
+}  // namespace pfw

@@ -1,0 +1,236 @@
+#include "core/walls.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pfw {
+
+namespace {
+k::Vec3 v3(const Vec3Array& a) { return {a[0], a[1], a[2]}; }
+k::Vec3 unit(k::Vec3 v) { return (1.0 / k::norm(v)) * v; }
+}  // namespace
+
+void Wall::place(double t_s) {
+  point_m = motion.place_point(point0_m, t_s);
+  direction = motion.rotate_vector(direction0, t_s);
+  for (std::size_t i = 0; i < vertices0_m.size(); ++i)
+    vertices_m[i] = motion.place_point(vertices0_m[i], t_s);
+}
+
+double Wall::max_displacement_m(double t0_s, double t1_s) const {
+  if (motion.omega_radps == 0.0) return 0.0;
+  // A point at distance rho from the axis moves by the chord 2 rho sin(dtheta/2).
+  const double dth = std::fabs(motion.omega_radps * (t1_s - t0_s));
+  const double chord = 2.0 * std::sin(std::min(dth, 3.14159265358979323846) / 2.0);
+  return chord * max_vertex_distance_from_axis_m;
+}
+
+std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleMesh>& meshes,
+                             const std::vector<std::string>& material_names) {
+  std::vector<Wall> walls;
+  std::size_t mesh_index = 0;
+  for (const WallConfig& wc : cfg.walls) {
+    Wall w;
+    w.name = wc.name;
+    w.kind = wc.kind;
+    const auto it = std::find(material_names.begin(), material_names.end(), wc.material);
+    if (it == material_names.end()) throw std::invalid_argument("wall material not found: " + wc.material);
+    w.material = static_cast<int>(it - material_names.begin());
+    w.motion.axis_point_m = v3(wc.motion.axis_point_m);
+    w.motion.axis = unit(v3(wc.motion.axis));
+    w.motion.omega_radps = wc.motion.rpm * 2.0 * 3.14159265358979323846 / 60.0;
+    w.point0_m = v3(wc.point_m);
+    auto farthest = [&](k::Vec3 p) {  // distance of a point from the motion axis
+      const k::Vec3 rel = p - w.motion.axis_point_m;
+      return k::norm(rel - k::dot(rel, w.motion.axis) * w.motion.axis);
+    };
+    switch (wc.kind) {
+      case WallKind::plane:
+      case WallKind::disc:
+        w.direction0 = unit(v3(wc.normal));
+        w.radius_m = wc.disc_radius_m;
+        // A plane is unbounded; a rotating plane's points move without bound,
+        // so the rebuild bound uses the disc radius (or infinity for a plane
+        // whose normal is not the rotation axis).
+        if (wc.kind == WallKind::disc) {
+          w.max_vertex_distance_from_axis_m = farthest(w.point0_m) + wc.disc_radius_m;
+        } else if (w.motion.omega_radps != 0.0 &&
+                   std::fabs(std::fabs(k::dot(w.direction0, w.motion.axis)) - 1.0) > 1e-12) {
+          throw std::invalid_argument("wall '" + wc.name + "': a rotating unbounded plane must rotate about its normal");
+        }
+        break;
+      case WallKind::cylinder:
+        w.direction0 = unit(v3(wc.axis));
+        w.radius_m = wc.radius_m;
+        w.half_length_m = 0.5 * wc.length_m;
+        w.max_vertex_distance_from_axis_m = farthest(w.point0_m) + wc.radius_m + w.half_length_m;
+        break;
+      case WallKind::mesh: {
+        const TriangleMesh& m = meshes.at(mesh_index++);
+        for (const auto& v : m.vertices_m) {
+          w.vertices0_m.push_back(v3(v));
+          w.max_vertex_distance_from_axis_m = std::max(w.max_vertex_distance_from_axis_m, farthest(w.vertices0_m.back()));
+        }
+        w.triangles = m.triangles;
+        w.vertices_m = w.vertices0_m;
+        break;
+      }
+    }
+    // A plane rotating about its own normal does not move at all.
+    if (wc.kind == WallKind::plane) w.max_vertex_distance_from_axis_m = 0.0;
+    w.place(0.0);
+    walls.push_back(std::move(w));
+  }
+  return walls;
+}
+
+void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, const double* y,
+                           const double* z, const double* radius, std::size_t n, double skin_m,
+                           MeshCandidates& out) {
+  out.clear();
+  out.start.assign(n + 1, 0);
+  bool any_mesh = false;
+  for (const Wall& w : walls) any_mesh |= (w.kind == WallKind::mesh);
+  if (!any_mesh) return;
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, radius[i]);
+  const double reach = rmax + skin_m;
+  // Uniform grid of triangle bounding boxes (expanded by reach) over the
+  // particles' bounding box; each particle then tests only its cell's list.
+  k::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = {std::min(lo.x, x[i]), std::min(lo.y, y[i]), std::min(lo.z, z[i])};
+    hi = {std::max(hi.x, x[i]), std::max(hi.y, y[i]), std::max(hi.z, z[i])};
+  }
+  const double cell = std::max(2.0 * reach, 1e-9);
+  auto dim = [&](double a, double b) { return std::max<long>(1, static_cast<long>((b - a) / cell) + 1); };
+  long nx = dim(lo.x, hi.x), ny = dim(lo.y, hi.y), nz = dim(lo.z, hi.z);
+  // Guard against absurd grids (a particle flung far away): coarsen.
+  double c = cell;
+  while (static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) > 8.0 * static_cast<double>(n) + 1e6) {
+    c *= 2.0;
+    nx = std::max<long>(1, static_cast<long>((hi.x - lo.x) / c) + 1);
+    ny = std::max<long>(1, static_cast<long>((hi.y - lo.y) / c) + 1);
+    nz = std::max<long>(1, static_cast<long>((hi.z - lo.z) / c) + 1);
+  }
+  auto cell_of = [&](double v, double l, long nmax) {
+    long q = static_cast<long>(std::floor((v - l) / c));
+    return std::clamp<long>(q, 0, nmax - 1);
+  };
+  const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
+  std::vector<std::vector<std::uint32_t>> cell_tris(ncell);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> tri_ids;  // (wall, tri)
+  for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+    const Wall& w = walls[wi];
+    if (w.kind != WallKind::mesh) continue;
+    for (std::size_t t = 0; t < w.triangles.size(); ++t) {
+      const auto& tri = w.triangles[t];
+      k::Vec3 a = w.vertices_m[static_cast<std::size_t>(tri[0])], b = w.vertices_m[static_cast<std::size_t>(tri[1])],
+              cc = w.vertices_m[static_cast<std::size_t>(tri[2])];
+      const double x0 = std::min({a.x, b.x, cc.x}) - reach, x1 = std::max({a.x, b.x, cc.x}) + reach;
+      const double y0 = std::min({a.y, b.y, cc.y}) - reach, y1 = std::max({a.y, b.y, cc.y}) + reach;
+      const double z0 = std::min({a.z, b.z, cc.z}) - reach, z1 = std::max({a.z, b.z, cc.z}) + reach;
+      if (x1 < lo.x || x0 > hi.x || y1 < lo.y || y0 > hi.y || z1 < lo.z || z0 > hi.z) continue;
+      const auto id = static_cast<std::uint32_t>(tri_ids.size());
+      tri_ids.emplace_back(static_cast<std::uint32_t>(wi), static_cast<std::uint32_t>(t));
+      for (long ix = cell_of(x0, lo.x, nx); ix <= cell_of(x1, lo.x, nx); ++ix)
+        for (long iy = cell_of(y0, lo.y, ny); iy <= cell_of(y1, lo.y, ny); ++iy)
+          for (long iz = cell_of(z0, lo.z, nz); iz <= cell_of(z1, lo.z, nz); ++iz)
+            cell_tris[static_cast<std::size_t>((ix * ny + iy) * nz + iz)].push_back(id);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t ci = static_cast<std::size_t>(
+        (cell_of(x[i], lo.x, nx) * ny + cell_of(y[i], lo.y, ny)) * nz + cell_of(z[i], lo.z, nz));
+    const k::Vec3 p{x[i], y[i], z[i]};
+    const double r = radius[i] + skin_m;
+    for (std::uint32_t id : cell_tris[ci]) {
+      const Wall& w = walls[tri_ids[id].first];
+      const auto& tri = w.triangles[tri_ids[id].second];
+      const k::TriangleGeom tg = k::sphere_triangle(p, r, w.vertices_m[static_cast<std::size_t>(tri[0])],
+                                                    w.vertices_m[static_cast<std::size_t>(tri[1])],
+                                                    w.vertices_m[static_cast<std::size_t>(tri[2])]);
+      if (tg.geom.overlap_m > 0.0) {
+        out.wall_and_tri_wall.push_back(tri_ids[id].first);
+        out.wall_and_tri_tri.push_back(tri_ids[id].second);
+      }
+    }
+    out.start[i + 1] = static_cast<std::uint32_t>(out.wall_and_tri_wall.size());
+  }
+}
+
+int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& cand, std::size_t i,
+                       k::Vec3 p, double r, WallHit* hits, int max_hits) {
+  int nh = 0;
+  auto push = [&](int wall, int element, const k::ContactGeom& g) {
+    if (nh < max_hits) hits[nh++] = WallHit{wall, element, g};
+  };
+  for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+    const Wall& w = walls[wi];
+    switch (w.kind) {
+      case WallKind::plane: {
+        const k::ContactGeom g = k::sphere_plane(p, r, w.point_m, w.direction);
+        if (g.overlap_m > 0.0) push(static_cast<int>(wi), 0, g);
+        break;
+      }
+      case WallKind::disc: {
+        const k::ContactGeom g = k::sphere_disc(p, r, w.point_m, w.direction, w.radius_m);
+        if (g.overlap_m > 0.0) push(static_cast<int>(wi), 0, g);
+        break;
+      }
+      case WallKind::cylinder: {
+        const k::ContactGeom g = k::sphere_cylinder_inside(p, r, w.point_m, w.direction, w.radius_m, w.half_length_m);
+        if (g.overlap_m > 0.0) push(static_cast<int>(wi), 0, g);
+        break;
+      }
+      case WallKind::mesh: break;
+    }
+  }
+  if (cand.start.empty()) return nh;
+  // Mesh triangles: faces first, then edges/vertices not already covered.
+  struct MeshHit { int wall, tri; k::TriangleGeom tg; };
+  constexpr int kMaxMesh = 16;
+  MeshHit mh[kMaxMesh];
+  int nm = 0;
+  for (std::uint32_t c = cand.start[i]; c < cand.start[i + 1] && nm < kMaxMesh; ++c) {
+    const Wall& w = walls[cand.wall_and_tri_wall[c]];
+    const auto& tri = w.triangles[cand.wall_and_tri_tri[c]];
+    const k::TriangleGeom tg = k::sphere_triangle(p, r, w.vertices_m[static_cast<std::size_t>(tri[0])],
+                                                  w.vertices_m[static_cast<std::size_t>(tri[1])],
+                                                  w.vertices_m[static_cast<std::size_t>(tri[2])]);
+    if (tg.geom.overlap_m > 0.0)
+      mh[nm++] = MeshHit{static_cast<int>(cand.wall_and_tri_wall[c]), static_cast<int>(cand.wall_and_tri_tri[c]), tg};
+  }
+  const double eps = 1e-9 * r + 1e-12;
+  int accepted[kMaxMesh];
+  int na = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int h = 0; h < nm; ++h) {
+      const bool is_face = mh[h].tg.feature == k::TriFeature::face;
+      if ((pass == 0) != is_face) continue;
+      bool covered = false;
+      for (int a = 0; a < na && !covered; ++a) {
+        const MeshHit& f = mh[accepted[a]];
+        if (k::norm2(f.tg.closest - mh[h].tg.closest) < eps * eps) covered = true;
+        else if (!is_face && f.tg.feature == k::TriFeature::face) {
+          // On the plane of an accepted face contact: the seam belongs to it.
+          const Wall& w = walls[static_cast<std::size_t>(f.wall)];
+          const auto& tri = w.triangles[static_cast<std::size_t>(f.tri)];
+          const k::Vec3 a0 = w.vertices_m[static_cast<std::size_t>(tri[0])];
+          const k::Vec3 nrm = k::cross(w.vertices_m[static_cast<std::size_t>(tri[1])] - a0,
+                                       w.vertices_m[static_cast<std::size_t>(tri[2])] - a0);
+          const double len = k::norm(nrm);
+          if (len > 0.0 && std::fabs(k::dot(mh[h].tg.closest - a0, nrm)) < eps * len) covered = true;
+        }
+      }
+      if (!covered) {
+        accepted[na++] = h;
+        push(mh[h].wall, mh[h].tri, mh[h].tg.geom);
+      }
+    }
+  }
+  return nh;
+}
+
+}  // namespace pfw

@@ -1,0 +1,72 @@
+#pragma once
+// Walls: planes, discs, cylinders (analytic) and triangle meshes, each with a
+// prescribed rigid rotation. Geometry is kept at t = 0 (body frame) and placed
+// at the current time each step. Meshes keep, per particle, the triangles
+// within reach (radius + skin) found at the last neighbour build.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/rigid_motion.hpp"
+#include "core/scene_config.hpp"
+#include "core/triangle_mesh.hpp"
+#include "pfw/kernels/contact_geometry.hpp"
+
+namespace pfw {
+
+struct Wall {
+  std::string name;
+  WallKind kind = WallKind::plane;
+  int material = 0;
+  RigidRotation motion;
+  // Geometry at t = 0.
+  k::Vec3 point0_m, direction0;   // plane/disc: point, normal; cylinder: point, axis
+  double radius_m = 0, half_length_m = 0;  // cylinder radius / half length; disc radius
+  std::vector<k::Vec3> vertices0_m;        // mesh
+  std::vector<std::array<int, 3>> triangles;
+  double max_vertex_distance_from_axis_m = 0;
+  // Current pose.
+  k::Vec3 point_m, direction;
+  std::vector<k::Vec3> vertices_m;
+
+  void place(double t_s);   // updates the current pose
+  // Upper bound of how far any material point of the wall has moved between
+  // times t0 and t1 (for the neighbour rebuild criterion).
+  double max_displacement_m(double t0_s, double t1_s) const;
+};
+
+// Builds the walls of a config; meshes[i] is the mesh of the i-th mesh wall.
+std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleMesh>& meshes,
+                             const std::vector<std::string>& material_names);
+
+// One wall contact found for a particle this step.
+struct WallHit {
+  int wall = -1;
+  int element = 0;            // triangle index for meshes, 0 otherwise
+  k::ContactGeom geom;
+};
+
+// Per-particle triangle candidates of all mesh walls (CSR: candidates of
+// particle i are entries [start[i], start[i+1])).
+struct MeshCandidates {
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> wall_and_tri_wall;  // wall index
+  std::vector<std::uint32_t> wall_and_tri_tri;   // triangle index
+  void clear() { start.clear(); wall_and_tri_wall.clear(); wall_and_tri_tri.clear(); }
+};
+
+// Finds mesh triangles within reach_m of each particle centre (lab frame, at
+// the walls' current pose).
+void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, const double* y,
+                           const double* z, const double* radius, std::size_t n, double skin_m,
+                           MeshCandidates& out);
+
+// All contacts of one particle with the walls, at most max_hits; edge and
+// vertex contacts on a mesh that coincide with a face contact or another
+// edge/vertex contact of the same particle are dropped so that a sphere
+// touching the seam of two triangles feels one contact, not two.
+int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& cand, std::size_t i,
+                       k::Vec3 p, double r, WallHit* hits, int max_hits);
+
+}  // namespace pfw
