@@ -1,0 +1,118 @@
+#include "ident/identify.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "common/input_error.hpp"
+#include "ident/butterworth.hpp"
+#include "ident/hilbert.hpp"
+
+namespace pfw::ident {
+
+const char* method_name(Method m) { return m == Method::timefit ? "timefit" : "pia"; }
+
+std::optional<Method> parse_method(const std::string& s) {
+  if (s == "pia") return Method::pia;
+  if (s == "timefit") return Method::timefit;
+  return std::nullopt;
+}
+
+void IdentOptions::validate() const {
+  if (!(window_s > 0.0) || !std::isfinite(window_s))
+    throw InputError("", "--window", std::to_string(window_s), "must be a positive number of seconds");
+  if (filter_order < 1 || filter_order > 20)
+    throw InputError("", "filter_order", std::to_string(filter_order), "must be 1..20");
+  if (!(cutoff_hz > 0.0)) throw InputError("", "cutoff_hz", std::to_string(cutoff_hz), "must be positive");
+  if (mass_kg && !(*mass_kg > 0.0 && std::isfinite(*mass_kg)))
+    throw InputError("", "--mass", std::to_string(*mass_kg), "must be a positive mass in kg");
+}
+
+IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* trace) {
+  opt.validate();
+  validate_record(rec);
+  IdentResult res;
+  res.file = rec.source_file;
+  res.method = opt.method;
+  if (opt.mass_kg) {
+    res.mass_kg = *opt.mass_kg;
+  } else if (const auto m = rec.meta_number("mass_kg")) {
+    if (!(*m > 0.0)) throw InputError(rec.source_file, "mass_kg", rec.metadata.at("mass_kg"), "must be positive");
+    res.mass_kg = *m;
+  } else {
+    throw InputError(rec.source_file, "mass_kg", "", "the record has no '# mass_kg = ...' line; give --mass");
+  }
+  res.gravity_mps2 = rec.meta_number("gravity_mps2").value_or(opt.default_gravity_mps2);
+  if (!(res.gravity_mps2 > 0.0))
+    throw InputError(rec.source_file, "gravity_mps2", rec.metadata.at("gravity_mps2"),
+                     "must be positive (its sign is that of the free-fall reading, -g)");
+  res.fs_hz = rec.fs_hz();
+  if (!(opt.cutoff_hz < 0.5 * res.fs_hz))
+    throw InputError(rec.source_file, "cutoff_hz", std::to_string(opt.cutoff_hz),
+                     "must lie below half the sampling rate " + std::to_string(0.5 * res.fs_hz) + " Hz");
+  // Step 1: zero-phase Butterworth over the whole record (filtering the whole
+  // record, not just the window, keeps the filter's edge effects away from
+  // the impact and the window's start).
+  const Sos sos = butter_lowpass(opt.filter_order, opt.cutoff_hz, res.fs_hz);
+  const auto filtered = sosfiltfilt(sos, rec.accel_mps2);
+  res.impact = detect_impact(rec, res.gravity_mps2, opt.impact);
+  res.window_n = std::size_t(std::lround(opt.window_s * res.fs_hz));
+  res.window_s = double(res.window_n) / res.fs_hz;
+  if (res.window_n < 16)
+    throw InputError(rec.source_file, "--window", std::to_string(opt.window_s),
+                     "window shorter than 16 samples at " + std::to_string(res.fs_hz) + " Hz");
+  if (res.impact.index + res.window_n > rec.size())
+    throw InputError(rec.source_file, rec.where(rec.size() - 1), "",
+                     "too few samples for the window: " + std::to_string(opt.window_s) + " s after the impact at " +
+                         rec.where(res.impact.index) + " needs " + std::to_string(res.window_n) + " samples, the record has " +
+                         std::to_string(rec.size() - res.impact.index));
+  res.impact_time_s = rec.time_s[res.impact.index];
+  const std::vector<double> window(filtered.begin() + std::ptrdiff_t(res.impact.index),
+                                   filtered.begin() + std::ptrdiff_t(res.impact.index + res.window_n));
+  res.pia = run_pia(window, res.fs_hz, res.mass_kg);
+  TimefitInput tin;
+  tin.accel = &rec.accel_mps2;
+  tin.impact = res.impact.index;
+  tin.fall_start = res.impact.fall_start;
+  tin.fall_level_mps2 = res.impact.fall_level_mps2;
+  tin.window_n = res.window_n;
+  tin.fs_hz = res.fs_hz;
+  tin.sos = sos;
+  tin.mass_kg = res.mass_kg;
+  res.timefit = run_timefit(tin);
+  if (trace) {
+    trace->filtered = filtered;
+    trace->envelope = hilbert_envelope(window);
+  }
+  return res;
+}
+
+BatchStats batch_stats(const std::vector<IdentResult>& results) {
+  BatchStats b;
+  b.n = int(results.size());
+  std::vector<double> z, fd, fn, al, k, c;
+  for (const auto& r : results) {
+    const auto& p = r.chosen();
+    z.push_back(p.zeta);
+    fd.push_back(p.fd_hz);
+    fn.push_back(p.fn_hz);
+    al.push_back(p.alpha_per_s);
+    k.push_back(p.k_N_per_m);
+    c.push_back(p.c_Ns_per_m);
+  }
+  b.zeta = summarize(z);
+  b.fd_hz = summarize(fd);
+  b.fn_hz = summarize(fn);
+  b.alpha_per_s = summarize(al);
+  b.k_N_per_m = summarize(k);
+  b.c_Ns_per_m = summarize(c);
+  if (z.size() >= 3) {
+    try {
+      b.zeta_normality = shapiro_wilk(z);
+    } catch (const std::invalid_argument&) {
+      // all zeta equal: no distribution to test
+    }
+  }
+  return b;
+}
+
+}  // namespace pfw::ident

@@ -1,0 +1,64 @@
+#pragma once
+// The identification stage's entry point: one drop record in, the LSDOF model
+// out, by the thesis's PIA and by timefit. Measured records (read from CSV or
+// HDF5) and the simulator's virtual accelerometer call this same function.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ident/impact.hpp"
+#include "ident/pia.hpp"
+#include "ident/record.hpp"
+#include "ident/stats.hpp"
+#include "ident/timefit.hpp"
+
+namespace pfw::ident {
+
+enum class Method { pia, timefit };
+const char* method_name(Method m);
+std::optional<Method> parse_method(const std::string& s);
+
+struct IdentOptions {
+  Method method = Method::pia;  // pia by default: comparable with the thesis's tables
+  double window_s = 2.0;        // the thesis analysed ~2 s after impact for iRings (brief)
+  int filter_order = kDefaultOrder;
+  double cutoff_hz = kDefaultCutoffHz;
+  std::optional<double> mass_kg;  // overrides the record's mass_kg
+  // Used where the record has no gravity_mps2: standard gravity (the rig is on Earth).
+  double default_gravity_mps2 = 9.80665;
+  ImpactOptions impact;
+  // Throws InputError naming the option, its value and the rule.
+  void validate() const;
+};
+
+struct IdentResult {
+  std::string file;
+  Method method = Method::pia;
+  double mass_kg = 0, gravity_mps2 = 0, fs_hz = 0, window_s = 0;
+  Impact impact;
+  double impact_time_s = 0;
+  std::size_t window_n = 0;
+  PiaResult pia;
+  TimefitResult timefit;
+  const LsdofParams& chosen() const { return method == Method::timefit ? timefit.params : pia.params; }
+};
+
+// The filtered record, the PIA window and its envelope: what postproc plots.
+struct IdentTrace {
+  std::vector<double> filtered;  // whole record through the PIA filter
+  std::vector<double> envelope;  // Hilbert envelope of the window
+};
+
+// Runs both estimators; result.method says which one chosen() reports.
+// Throws InputError for a record the stage cannot use (no impact, too short).
+IdentResult identify(const Record& record, const IdentOptions& opt, IdentTrace* trace = nullptr);
+
+struct BatchStats {
+  int n = 0;
+  Summary zeta, fd_hz, fn_hz, alpha_per_s, k_N_per_m, c_Ns_per_m;
+  std::optional<ShapiroWilk> zeta_normality;  // n >= 3 and zeta not constant
+};
+// Statistics of the chosen estimator over several drops of one condition.
+BatchStats batch_stats(const std::vector<IdentResult>& results);
+
+}  // namespace pfw::ident

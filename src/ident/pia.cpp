@@ -1,0 +1,58 @@
+#include "ident/pia.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ident/hilbert.hpp"
+#include "ident/models.hpp"
+#include "ident/spectrum.hpp"
+
+namespace pfw::ident {
+
+EnvelopeFit fit_envelope(const std::vector<double>& env, double dt_s) {
+  const std::size_t n = env.size();
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = double(i) * dt_s;
+  const double peak = *std::max_element(env.begin(), env.end());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int cnt = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (env[i] <= 0.1 * peak) continue;
+    const double y = std::log(env[i]);
+    sx += t[i];
+    sy += y;
+    sxx += t[i] * t[i];
+    sxy += t[i] * y;
+    ++cnt;
+  }
+  double alpha0 = 1.0, a0 = peak;
+  const double det = cnt * sxx - sx * sx;
+  if (cnt >= 2 && det > 0) {
+    const double slope = (cnt * sxy - sx * sy) / det;
+    alpha0 = std::max(-slope, 1e-3);
+    a0 = std::exp((sy - slope * sx) / cnt);
+  }
+  ExpDecayModel model(std::move(t), env);
+  Eigen::VectorXd p0(2);
+  p0 << a0, alpha0;
+  const FitResult fr = lm_fit(model, p0);
+  return {fr.p[0], fr.p[1], fr.sigma[0], fr.sigma[1]};
+}
+
+PiaResult run_pia(const std::vector<double>& window, double fs_hz, double mass_kg) {
+  PiaResult res;
+  // Step 2: Hilbert envelope of the filtered window.
+  const auto env = hilbert_envelope(window);
+  // Step 3: A exp(-alpha t).
+  res.envelope = fit_envelope(env, 1.0 / fs_hz);
+  // Step 4: omega_d = the highest spectral peak of the window. Bins below one
+  // cycle per window are left out: the window cannot resolve them.
+  const double window_s = double(window.size()) / fs_hz;
+  const Peak pk = highest_peak(amplitude_spectrum(window, fs_hz), 1.0 / window_s);
+  // Step 5: zeta, wn, k, c.
+  res.params = lsdof_from_fd_alpha(pk.f_hz, res.envelope.alpha_per_s, mass_kg);
+  res.tau_s = 1.0 / res.envelope.alpha_per_s;
+  return res;
+}
+
+}  // namespace pfw::ident

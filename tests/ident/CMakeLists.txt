@@ -1,0 +1,4 @@
+add_executable(pfw_ident_tests test_certified.cpp test_filter.cpp)
+target_include_directories(pfw_ident_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pfw_ident_tests PRIVATE pfw_ident GTest::gtest_main)
+gtest_discover_tests(pfw_ident_tests)
