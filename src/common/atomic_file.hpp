@@ -10,7 +10,12 @@ namespace pfw {
 
 // Temporary sibling of `final_path` (same directory, so rename is atomic).
 inline std::filesystem::path temp_path_for(const std::filesystem::path& final_path) {
-  return final_path.parent_path() / ("." + final_path.filename().string() + ".partial");
+  // Built by appending: GCC 12's -Wrestrict misfires on "literal" + std::string&&
+  // at -O2 (GCC bug 105329), which -Werror turns into a build failure.
+  std::string name = ".";
+  name += final_path.filename().string();
+  name += ".partial";
+  return final_path.parent_path() / name;
 }
 
 // Publishes a finished temporary file under its final name.

@@ -1,0 +1,451 @@
+#include "io/run_writer.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/atomic_file.hpp"
+
+namespace pfw::io {
+
+namespace {
+
+// The energy datasets, one per EnergyLedger field, named as the fields.
+struct EnergyField {
+  const char* name;
+  double EnergyLedger::*member;
+};
+constexpr EnergyField kEnergyFields[] = {
+    {"kinetic_translational_j", &EnergyLedger::kinetic_translational_j},
+    {"kinetic_rotational_j", &EnergyLedger::kinetic_rotational_j},
+    {"elastic_normal_j", &EnergyLedger::elastic_normal_j},
+    {"elastic_tangential_j", &EnergyLedger::elastic_tangential_j},
+    {"elastic_rolling_j", &EnergyLedger::elastic_rolling_j},
+    {"potential_gravity_j", &EnergyLedger::potential_gravity_j},
+    {"dissipated_normal_damping_j", &EnergyLedger::dissipated_normal_damping_j},
+    {"dissipated_tangential_damping_j", &EnergyLedger::dissipated_tangential_damping_j},
+    {"dissipated_sliding_friction_j", &EnergyLedger::dissipated_sliding_friction_j},
+    {"dissipated_rolling_j", &EnergyLedger::dissipated_rolling_j},
+    {"work_by_walls_j", &EnergyLedger::work_by_walls_j},
+    {"work_by_stiffness_change_j", &EnergyLedger::work_by_stiffness_change_j},
+};
+// A field added to EnergyLedger must get a row above (and in docs/output_format.md).
+static_assert(sizeof(EnergyLedger) == std::size(kEnergyFields) * sizeof(double),
+              "EnergyLedger changed: update kEnergyFields");
+
+// Series rows per chunk: 1024 rows of 8 bytes is an 8 KiB chunk, small enough
+// for short runs and few enough chunks for long ones.
+constexpr hsize_t kSeriesChunkRows = 1024;
+
+[[noreturn]] void h5_fail(const std::string& what) { throw std::runtime_error("HDF5: cannot " + what); }
+
+hid_t check(hid_t id, const std::string& what) {
+  if (id < 0) h5_fail(what);
+  return id;
+}
+void check(herr_t rc, const std::string& what) {
+  if (rc < 0) h5_fail(what);
+}
+
+// An HDF5 handle closed on scope exit.
+class Handle {
+public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_;
+      close_ = o.close_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  ~Handle() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t get() const { return id_; }
+
+private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+Handle group(hid_t parent, const std::string& name) {
+  return {check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
+          H5Gclose};
+}
+
+void delete_attr_if_any(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) > 0) check(H5Adelete(obj, name), std::string("replace attribute ") + name);
+}
+
+// Strings are variable-length UTF-8: h5py reads them as str, and a long
+// config text lives in the global heap (no 64 KiB attribute limit).
+void attr_string(hid_t obj, const char* name, const std::string& value) {
+  delete_attr_if_any(obj, name);
+  Handle type(check(H5Tcopy(H5T_C_S1), "copy string type"), H5Tclose);
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "set string size");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set string charset");
+  Handle space(check(H5Screate(H5S_SCALAR), "create scalar space"), H5Sclose);
+  Handle a(check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 std::string("create attribute ") + name),
+           H5Aclose);
+  const char* p = value.c_str();
+  check(H5Awrite(a.get(), type.get(), &p), std::string("write attribute ") + name);
+}
+
+void attr_strings(hid_t obj, const char* name, const std::vector<std::string>& values) {
+  delete_attr_if_any(obj, name);
+  Handle type(check(H5Tcopy(H5T_C_S1), "copy string type"), H5Tclose);
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "set string size");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set string charset");
+  const hsize_t n = values.size();
+  Handle space(check(H5Screate_simple(1, &n, nullptr), "create space"), H5Sclose);
+  Handle a(check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 std::string("create attribute ") + name),
+           H5Aclose);
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  if (n > 0) check(H5Awrite(a.get(), type.get(), p.data()), std::string("write attribute ") + name);
+}
+
+template <class T>
+void attr_scalar(hid_t obj, const char* name, hid_t type, T value) {
+  delete_attr_if_any(obj, name);
+  Handle space(check(H5Screate(H5S_SCALAR), "create scalar space"), H5Sclose);
+  Handle a(check(H5Acreate2(obj, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 std::string("create attribute ") + name),
+           H5Aclose);
+  check(H5Awrite(a.get(), type, &value), std::string("write attribute ") + name);
+}
+void attr_double(hid_t obj, const char* name, double v) { attr_scalar(obj, name, H5T_NATIVE_DOUBLE, v); }
+void attr_int64(hid_t obj, const char* name, std::int64_t v) { attr_scalar(obj, name, H5T_NATIVE_INT64, v); }
+
+// A fixed-size dataset written in one go: n rows of `cols` values (cols 0: 1-D).
+void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
+                   hsize_t n, hsize_t cols) {
+  const hsize_t dims[2] = {n, cols};
+  Handle space(check(H5Screate_simple(cols ? 2 : 1, dims, nullptr), "create space"), H5Sclose);
+  Handle d(check(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 "create dataset " + name),
+           H5Dclose);
+  if (n > 0) check(H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+}
+
+// An extendible dataset of rows (1-D, or rows of `cols` values).
+class Series {
+public:
+  Series() = default;
+  Series(hid_t parent, const std::string& name, hid_t type, hsize_t cols) : type_(type), cols_(cols), name_(name) {
+    const int rank = cols ? 2 : 1;
+    const hsize_t dims[2] = {0, cols};
+    const hsize_t maxdims[2] = {H5S_UNLIMITED, cols};
+    const hsize_t chunk[2] = {kSeriesChunkRows, cols};
+    Handle space(check(H5Screate_simple(rank, dims, maxdims), "create space"), H5Sclose);
+    Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create property list"), H5Pclose);
+    check(H5Pset_chunk(dcpl.get(), rank, chunk), "set chunk");
+    d_ = Handle(check(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                      "create dataset " + name),
+                H5Dclose);
+  }
+  void append(const void* row, hsize_t row_index) {
+    const int rank = cols_ ? 2 : 1;
+    const hsize_t dims[2] = {row_index + 1, cols_};
+    check(H5Dset_extent(d_.get(), dims), "extend " + name_);
+    Handle fs(check(H5Dget_space(d_.get()), "get space"), H5Sclose);
+    const hsize_t start[2] = {row_index, 0};
+    const hsize_t count[2] = {1, cols_};
+    check(H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "select row");
+    Handle ms(check(H5Screate_simple(rank, count, nullptr), "create space"), H5Sclose);
+    check(H5Dwrite(d_.get(), type_, ms.get(), fs.get(), H5P_DEFAULT, row), "write " + name_);
+  }
+
+private:
+  Handle d_;
+  hid_t type_ = -1;
+  hsize_t cols_ = 0;
+  std::string name_;
+};
+
+struct SnapshotInfo {
+  std::string group;   // "0000003"
+  std::int64_t step;
+  double time_s;
+  std::int64_t n;
+};
+
+std::string snapshot_name(std::size_t index) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%07zu", index);
+  return buf;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string fmt17(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string xdmf_text(const std::vector<SnapshotInfo>& snaps, const std::string& h5name) {
+  std::ostringstream x;
+  const auto item = [&](const std::string& path, std::int64_t n, int cols, const char* number_type) {
+    x << "          <DataItem Dimensions=\"" << n;
+    if (cols) x << ' ' << cols;
+    x << "\" NumberType=\"" << number_type << "\" Precision=\"8\" Format=\"HDF\">" << xml_escape(h5name) << ":"
+      << path << "</DataItem>\n";
+  };
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<!-- pfwheel particle snapshots: open in ParaView with the Xdmf3 reader (docs/output_format.md) -->\n"
+    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+    << "  <Domain>\n"
+    << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& s : snaps) {
+    const std::string g = "/snapshots/" + s.group;
+    x << "      <Grid Name=\"snapshot_" << s.group << "\" GridType=\"Uniform\">\n"
+      << "        <Time Value=\"" << fmt17(s.time_s) << "\"/>\n"
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.n << "\" NodesPerElement=\"1\">\n";
+    item("/xdmf/polyvertex_" + std::to_string(s.n), s.n, 0, "Int");
+    x << "        </Topology>\n"
+      << "        <Geometry GeometryType=\"XYZ\">\n";
+    item(g + "/position_m", s.n, 3, "Float");
+    x << "        </Geometry>\n";
+    const struct { const char* name; const char* ds; const char* type; int cols; const char* num; } attrs[] = {
+        {"velocity_mps", "velocity_mps", "Vector", 3, "Float"},
+        {"angular_velocity_radps", "angular_velocity_radps", "Vector", 3, "Float"},
+        {"radius_m", "radius_m", "Scalar", 0, "Float"},
+        {"id", "id", "Scalar", 0, "Int"},
+    };
+    for (const auto& a : attrs) {
+      x << "        <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.type << "\" Center=\"Node\">\n";
+      item(g + "/" + a.ds, s.n, a.cols, a.num);
+      x << "        </Attribute>\n";
+    }
+    x << "      </Grid>\n";
+  }
+  x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  return x.str();
+}
+
+}  // namespace
+
+struct RunWriter::Impl {
+  std::filesystem::path out_dir, partial, final_h5;
+  RunInfo info;
+  std::string config_file;
+  Handle file, series_group, snapshots_group;
+  Series step, time;
+  std::vector<Series> energy;
+  Series dissipated_total, particle_contacts, wall_contacts;
+  std::vector<Series> wall_force, wall_torque;
+  hsize_t rows = 0;
+  SeriesSample last;
+  bool have_last = false;
+  std::vector<SnapshotInfo> snapshots;
+  bool finished = false;
+};
+
+RunWriter::RunWriter(const std::filesystem::path& out_dir, const SceneConfig& cfg, const RunInfo& info)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.out_dir = out_dir;
+  m.info = info;
+  m.config_file = cfg.source_file;
+  std::filesystem::create_directories(out_dir);
+  m.partial = out_dir / "run.h5.partial";
+  m.final_h5 = out_dir / "run.h5";
+  // Results of an earlier run in the same folder would otherwise sit beside
+  // this run's partial file and be taken for its results.
+  for (const char* stale : {"run.h5", "run.xdmf", "summary.json"}) std::filesystem::remove(out_dir / stale);
+
+  m.file = Handle(check(H5Fcreate(m.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                        "create " + m.partial.string()),
+                  H5Fclose);
+  const hid_t root = m.file.get();
+  attr_string(root, "config_text", cfg.source_text);
+  attr_string(root, "config_file", cfg.source_file);
+  attr_string(root, "code_version", info.code_version);
+  attr_int64(root, "threads", info.threads);
+  attr_double(root, "time_step_s", info.time_step_s);
+  attr_double(root, "rayleigh_time_s", info.rayleigh_time_s);
+  attr_int64(root, "particles", info.particles);
+  attr_strings(root, "wall_names", info.wall_names);
+  attr_string(root, "command_line", info.command_line);
+  attr_string(root, "status", "running");
+
+  m.series_group = group(root, "series");
+  const hid_t sg = m.series_group.get();
+  m.step = Series(sg, "step", H5T_NATIVE_INT64, 0);
+  m.time = Series(sg, "time_s", H5T_NATIVE_DOUBLE, 0);
+  Handle eg = group(sg, "energy");
+  for (const auto& f : kEnergyFields) m.energy.emplace_back(eg.get(), f.name, H5T_NATIVE_DOUBLE, 0);
+  m.dissipated_total = Series(eg.get(), "dissipated_total_j", H5T_NATIVE_DOUBLE, 0);
+  m.particle_contacts = Series(sg, "particle_contacts", H5T_NATIVE_INT64, 0);
+  m.wall_contacts = Series(sg, "wall_contacts", H5T_NATIVE_INT64, 0);
+  Handle wg = group(sg, "walls");
+  for (const auto& name : info.wall_names) {
+    Handle w = group(wg.get(), name);
+    m.wall_force.emplace_back(w.get(), "force_n", H5T_NATIVE_DOUBLE, 3);
+    m.wall_torque.emplace_back(w.get(), "torque_nm", H5T_NATIVE_DOUBLE, 3);
+  }
+  m.snapshots_group = group(root, "snapshots");
+}
+
+RunWriter::~RunWriter() = default;  // Impl's handles close the file; run.h5.partial stays.
+
+const std::filesystem::path& RunWriter::out_dir() const { return impl_->out_dir; }
+
+void RunWriter::append_series(const SeriesSample& s) {
+  Impl& m = *impl_;
+  if (m.finished) throw std::logic_error("RunWriter::append_series after finish");
+  if (s.wall_loads.size() != m.info.wall_names.size())
+    throw std::invalid_argument("RunWriter::append_series: " + std::to_string(s.wall_loads.size()) +
+                                " wall loads for " + std::to_string(m.info.wall_names.size()) + " walls");
+  const hsize_t r = m.rows;
+  m.step.append(&s.step, r);
+  m.time.append(&s.time_s, r);
+  for (std::size_t i = 0; i < std::size(kEnergyFields); ++i) m.energy[i].append(&(s.energy.*kEnergyFields[i].member), r);
+  const double total = s.energy.dissipated_total_j();
+  m.dissipated_total.append(&total, r);
+  m.particle_contacts.append(&s.particle_contacts, r);
+  m.wall_contacts.append(&s.wall_contacts, r);
+  for (std::size_t w = 0; w < s.wall_loads.size(); ++w) {
+    m.wall_force[w].append(s.wall_loads[w].force_n.data(), r);
+    m.wall_torque[w].append(s.wall_loads[w].torque_nm.data(), r);
+  }
+  m.rows = r + 1;
+  m.last = s;
+  m.have_last = true;
+}
+
+void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles& p) {
+  Impl& m = *impl_;
+  if (m.finished) throw std::logic_error("RunWriter::write_snapshot after finish");
+  const std::size_t n = p.size();
+  // The core keeps particles in a spatially sorted order; outputs are by id.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  std::vector<std::int64_t> id(n);
+  std::vector<double> r(n), pos(3 * n), vel(3 * n), ang(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
+    id[k] = p.id[i];
+    r[k] = p.radius_m[i];
+    pos[3 * k] = p.x_m[i], pos[3 * k + 1] = p.y_m[i], pos[3 * k + 2] = p.z_m[i];
+    vel[3 * k] = p.vx_mps[i], vel[3 * k + 1] = p.vy_mps[i], vel[3 * k + 2] = p.vz_mps[i];
+    ang[3 * k] = p.wx_radps[i], ang[3 * k + 1] = p.wy_radps[i], ang[3 * k + 2] = p.wz_radps[i];
+  }
+  const std::string name = snapshot_name(m.snapshots.size());
+  Handle g = group(m.snapshots_group.get(), name);
+  const hsize_t hn = n;
+  write_dataset(g.get(), "id", H5T_STD_I64LE, H5T_NATIVE_INT64, id.data(), hn, 0);
+  write_dataset(g.get(), "position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, pos.data(), hn, 3);
+  write_dataset(g.get(), "velocity_mps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vel.data(), hn, 3);
+  write_dataset(g.get(), "angular_velocity_radps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ang.data(), hn, 3);
+  write_dataset(g.get(), "radius_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, r.data(), hn, 0);
+  attr_int64(g.get(), "step", step);
+  attr_double(g.get(), "time_s", time_s);
+  // A killed run keeps everything up to here.
+  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), "flush " + m.partial.string());
+  m.snapshots.push_back({name, step, time_s, static_cast<std::int64_t>(n)});
+}
+
+void RunWriter::finish(const RunSummary& s) {
+  Impl& m = *impl_;
+  if (m.finished) throw std::logic_error("RunWriter::finish called twice");
+  if (s.status != "completed" && s.status != "interrupted")
+    throw std::invalid_argument("RunWriter::finish: status '" + s.status + "' is not completed or interrupted");
+  const hid_t root = m.file.get();
+  attr_double(root, "wall_seconds", s.wall_seconds);
+  attr_double(root, "simulated_seconds", s.simulated_seconds);
+  attr_int64(root, "steps", s.steps);
+  attr_double(root, "particle_steps_per_s", s.particle_steps_per_s);
+  attr_string(root, "status", s.status);
+
+  // XDMF's Polyvertex topology takes explicit connectivity: 0..n-1, one
+  // dataset per particle count (one in a run whose count does not change).
+  {
+    Handle xg = group(root, "xdmf");
+    std::map<std::int64_t, bool> done;
+    for (const auto& snap : m.snapshots) {
+      if (done[snap.n]) continue;
+      done[snap.n] = true;
+      std::vector<std::int64_t> idx(static_cast<std::size_t>(snap.n));
+      std::iota(idx.begin(), idx.end(), std::int64_t{0});
+      write_dataset(xg.get(), "polyvertex_" + std::to_string(snap.n), H5T_STD_I64LE, H5T_NATIVE_INT64, idx.data(),
+                    static_cast<hsize_t>(snap.n), 0);
+    }
+  }
+
+  // Close every handle before the rename (datasets, groups, then the file).
+  m.step = Series();
+  m.time = Series();
+  m.energy.clear();
+  m.dissipated_total = Series();
+  m.particle_contacts = Series();
+  m.wall_contacts = Series();
+  m.wall_force.clear();
+  m.wall_torque.clear();
+  m.series_group.reset();
+  m.snapshots_group.reset();
+  check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush " + m.partial.string());
+  m.file.reset();
+  m.finished = true;
+  std::filesystem::rename(m.partial, m.final_h5);
+
+  write_text_atomic(m.out_dir / "run.xdmf", xdmf_text(m.snapshots, "run.h5"));
+
+  nlohmann::json j;
+  j["particles"] = m.info.particles;
+  j["steps"] = s.steps;
+  j["threads"] = m.info.threads;
+  j["wall_seconds"] = s.wall_seconds;
+  j["simulated_seconds"] = s.simulated_seconds;
+  j["particle_steps_per_s"] = s.particle_steps_per_s;
+  j["status"] = s.status;
+  j["code_version"] = m.info.code_version;
+  j["time_step_s"] = m.info.time_step_s;
+  j["config_file"] = m.config_file;
+  j["series_rows"] = m.rows;
+  j["snapshots"] = m.snapshots.size();
+  nlohmann::json e = nlohmann::json::object();
+  if (m.have_last) {
+    for (const auto& f : kEnergyFields) e[f.name] = m.last.energy.*f.member;
+    e["dissipated_total_j"] = m.last.energy.dissipated_total_j();
+    e["step"] = m.last.step;
+    e["time_s"] = m.last.time_s;
+  }
+  j["final_energies"] = e;  // {} when no series row was written
+  if (s.extra.is_object()) j.update(s.extra);
+  else if (!s.extra.is_null()) j["extra"] = s.extra;
+  write_summary_json(m.out_dir / "summary.json", j);
+}
+
+void RunWriter::write_summary_json(const std::filesystem::path& path, const nlohmann::json& j) {
+  write_text_atomic(path, j.dump(2) + "\n");
+}
+
+}  // namespace pfw::io

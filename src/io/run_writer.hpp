@@ -1,0 +1,75 @@
+#pragma once
+// The output of one run: out_dir/run.h5 (HDF5: a time series and particle
+// snapshots), run.xdmf (an XDMF 3 sidecar so ParaView opens the snapshots)
+// and summary.json. Layout, shapes and units: docs/output_format.md.
+//
+// While the run goes the HDF5 file is out_dir/run.h5.partial; finish() gives
+// it its final name. A run that is killed, or whose writer is destroyed without
+// finish(), leaves run.h5.partial with every series row and snapshot written up
+// to the last snapshot (each snapshot flushes the file), and no run.h5,
+// run.xdmf or summary.json.
+//
+// HDF5 stays inside this file's .cpp: no HDF5 header is included here.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/diagnostics.hpp"
+#include "core/particles.hpp"
+#include "core/scene_config.hpp"
+
+namespace pfw::io {
+
+struct RunInfo {
+  std::string code_version;           // pfw::kVersion
+  int threads = 1;
+  double time_step_s = 0.0;
+  double rayleigh_time_s = 0.0;
+  std::int64_t particles = 0;
+  std::vector<std::string> wall_names;  // config order; one /series/walls/<name> group each
+  std::string command_line;
+};
+
+struct RunSummary {
+  double wall_seconds = 0.0;
+  double simulated_seconds = 0.0;
+  std::int64_t steps = 0;
+  double particle_steps_per_s = 0.0;
+  std::string status = "completed";   // "completed" | "interrupted"
+  nlohmann::json extra = nlohmann::json::object();  // merged into summary.json's top level
+};
+
+class RunWriter {
+public:
+  // Creates out_dir if needed and opens out_dir/run.h5.partial (replacing one
+  // left by an earlier run). Writes the config and run info as root
+  // attributes at once, with status "running". Throws std::runtime_error if
+  // the file cannot be created.
+  RunWriter(const std::filesystem::path& out_dir, const SceneConfig& cfg, const RunInfo& info);
+  // Without finish(): closes the file and leaves run.h5.partial.
+  ~RunWriter();
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  // One row of /series. s.wall_loads must have one entry per RunInfo wall name.
+  void append_series(const SeriesSample& s);
+  // /snapshots/<index, 7 digits> with the particles sorted by id; flushes the file.
+  void write_snapshot(std::int64_t step, double time_s, const Particles& p);
+  // Writes the final attributes, closes and renames the file to run.h5, then
+  // writes run.xdmf and summary.json (both atomically). Call once.
+  void finish(const RunSummary& s);
+
+  const std::filesystem::path& out_dir() const;
+  // Writes `j` (pretty-printed) to `path` atomically (write then rename).
+  static void write_summary_json(const std::filesystem::path& path, const nlohmann::json& j);
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pfw::io

@@ -1,0 +1,221 @@
+// RunWriter: a tiny run written and read back with the HDF5 C API; XDMF and
+// HDF5 cross-checked by check_run_output.py (h5py + xml.etree).
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "io/run_writer.hpp"
+#include "test_util.hpp"
+
+namespace pfw::io {
+namespace {
+
+SceneConfig scene() {
+  SceneConfig c;
+  c.source_file = "configs/tiny.yaml";
+  c.source_text = "time: {duration_s: 0.01}\n# " + std::string(100000, 'x') + "\n";  // > 64 KiB attribute
+  return c;
+}
+
+RunInfo info() {
+  RunInfo i;
+  i.code_version = "v0.1.0-test";
+  i.threads = 2;
+  i.time_step_s = 1e-5;
+  i.rayleigh_time_s = 3.3e-4;
+  i.particles = 3;
+  i.wall_names = {"drum", "end_lo"};
+  i.command_line = "pfwheel run configs/tiny.yaml";
+  return i;
+}
+
+// Three particles stored out of id order, as the core's spatial sort leaves them.
+Particles particles(double t) {
+  Particles p;
+  p.id = {30, 10, 20};
+  p.radius_m = {0.003, 0.001, 0.002};
+  p.x_m = {3, 1, 2}, p.y_m = {3.1, 1.1, 2.1}, p.z_m = {3.2, 1.2, 2.2};
+  p.vx_mps = {30 + t, 10 + t, 20 + t}, p.vy_mps = {0, 0, 0}, p.vz_mps = {0, 0, 0};
+  p.wx_radps = {0, 0, 0}, p.wy_radps = {0, 0, 0}, p.wz_radps = {-3, -1, -2};
+  return p;
+}
+
+SeriesSample sample(std::int64_t step) {
+  SeriesSample s;
+  s.step = step;
+  s.time_s = double(step) * 1e-5;
+  s.energy.kinetic_translational_j = 1.0 + double(step);
+  s.energy.dissipated_normal_damping_j = 0.5;
+  s.energy.dissipated_sliding_friction_j = 0.25;
+  s.particle_contacts = step;
+  s.wall_contacts = 2 * step;
+  s.wall_loads = {WallLoad{{1, 2, 3}, {4, 5, 6}}, WallLoad{{-1, -2, -3}, {-4, -5, -6}}};
+  return s;
+}
+
+std::vector<double> read_doubles(hid_t f, const char* path, std::vector<hsize_t>* dims = nullptr) {
+  const hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  const hid_t s = H5Dget_space(d);
+  hsize_t dd[2] = {0, 1};
+  const int rank = H5Sget_simple_extent_dims(s, dd, nullptr);
+  if (dims) dims->assign(dd, dd + rank);
+  std::vector<double> v(dd[0] * (rank == 2 ? dd[1] : 1));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(s);
+  H5Dclose(d);
+  return v;
+}
+
+std::string read_string_attr(hid_t obj, const char* name) {
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  EXPECT_GE(a, 0) << name;
+  const hid_t t = H5Aget_type(a);
+  char* p = nullptr;
+  H5Aread(a, t, &p);
+  std::string s = p ? p : "";
+  H5free_memory(p);
+  H5Tclose(t);
+  H5Aclose(a);
+  return s;
+}
+
+double read_double_attr(hid_t obj, const char* name) {
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  double v = 0;
+  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+  H5Aclose(a);
+  return v;
+}
+
+TEST(RunWriter, TinyRunReadsBack) {
+  const auto dir = test::scratch_dir() / "out";  // created by the writer
+  {
+    RunWriter w(dir, scene(), info());
+    EXPECT_TRUE(std::filesystem::exists(dir / "run.h5.partial"));
+    w.write_snapshot(0, 0.0, particles(0));
+    for (std::int64_t k = 0; k < 1100; ++k) w.append_series(sample(k));  // > 1024 rows: two chunks
+    w.write_snapshot(1100, 0.011, particles(1));
+    RunSummary s;
+    s.wall_seconds = 1.5;
+    s.simulated_seconds = 0.011;
+    s.steps = 1100;
+    s.particle_steps_per_s = 2200;
+    s.extra = {{"neighbour_builds", 12}, {"note", "tiny"}};
+    w.finish(s);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.h5.partial"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "run.h5"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "run.xdmf"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporaries left
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+
+  const hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_string_attr(f, "status"), "completed");
+  EXPECT_EQ(read_string_attr(f, "config_text"), scene().source_text);
+  EXPECT_EQ(read_string_attr(f, "config_file"), "configs/tiny.yaml");
+  EXPECT_EQ(read_string_attr(f, "code_version"), "v0.1.0-test");
+  EXPECT_EQ(read_string_attr(f, "command_line"), "pfwheel run configs/tiny.yaml");
+  EXPECT_EQ(read_double_attr(f, "wall_seconds"), 1.5);
+  EXPECT_EQ(read_double_attr(f, "time_step_s"), 1e-5);
+  EXPECT_EQ(read_double_attr(f, "rayleigh_time_s"), 3.3e-4);
+
+  std::vector<hsize_t> dims;
+  const auto t = read_doubles(f, "/series/time_s", &dims);
+  ASSERT_EQ(dims, (std::vector<hsize_t>{1100}));
+  EXPECT_EQ(t[0], 0.0);
+  EXPECT_EQ(t[1], 1e-5);
+  EXPECT_EQ(t[1099], 1099 * 1e-5);
+  const auto ke = read_doubles(f, "/series/energy/kinetic_translational_j");
+  EXPECT_EQ(ke[1099], 1100.0);
+  EXPECT_EQ(read_doubles(f, "/series/energy/dissipated_total_j")[5], 0.75);
+  EXPECT_EQ(read_doubles(f, "/series/energy/work_by_walls_j").size(), 1100u);
+  EXPECT_EQ(read_doubles(f, "/series/wall_contacts")[1099], 2 * 1099.0);
+  const auto force = read_doubles(f, "/series/walls/end_lo/force_n", &dims);
+  ASSERT_EQ(dims, (std::vector<hsize_t>{1100, 3}));
+  EXPECT_EQ(force[3 * 7 + 2], -3.0);
+  EXPECT_EQ(read_doubles(f, "/series/walls/drum/torque_nm")[3 * 1099 + 1], 5.0);
+
+  // Snapshots sorted by id.
+  EXPECT_EQ(read_doubles(f, "/snapshots/0000000/id"), (std::vector<double>{10, 20, 30}));
+  const auto pos = read_doubles(f, "/snapshots/0000001/position_m", &dims);
+  ASSERT_EQ(dims, (std::vector<hsize_t>{3, 3}));
+  EXPECT_EQ(pos, (std::vector<double>{1, 1.1, 1.2, 2, 2.1, 2.2, 3, 3.1, 3.2}));
+  EXPECT_EQ(read_doubles(f, "/snapshots/0000001/velocity_mps")[3], 21.0);
+  EXPECT_EQ(read_doubles(f, "/snapshots/0000001/angular_velocity_radps")[8], -3.0);
+  EXPECT_EQ(read_doubles(f, "/snapshots/0000001/radius_m"), (std::vector<double>{0.001, 0.002, 0.003}));
+  const hid_t g = H5Gopen2(f, "/snapshots/0000001", H5P_DEFAULT);
+  EXPECT_EQ(read_double_attr(g, "time_s"), 0.011);
+  H5Gclose(g);
+  H5Fclose(f);
+
+  const auto j = nlohmann::json::parse(test::read_file(dir / "summary.json"));
+  EXPECT_EQ(j["particles"], 3);
+  EXPECT_EQ(j["steps"], 1100);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["wall_seconds"], 1.5);
+  EXPECT_EQ(j["simulated_seconds"], 0.011);
+  EXPECT_EQ(j["particle_steps_per_s"], 2200.0);
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["code_version"], "v0.1.0-test");
+  EXPECT_EQ(j["final_energies"]["kinetic_translational_j"], 1100.0);
+  EXPECT_EQ(j["final_energies"]["dissipated_total_j"], 0.75);
+  EXPECT_EQ(j["neighbour_builds"], 12);  // extra merged in
+  EXPECT_EQ(j["note"], "tiny");
+
+  // h5py + xml.etree: XDMF well-formed and every reference resolves with the right shape.
+  const std::string cmd = std::string(PFW_PYTHON) + " " + PFW_SOURCE_DIR + "/tests/io/check_run_output.py '" +
+                          dir.string() + "'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST(RunWriter, WithoutFinishLeavesThePartialFileReadable) {
+  const auto dir = test::scratch_dir();
+  {
+    RunWriter w(dir, scene(), info());
+    w.append_series(sample(0));
+    w.write_snapshot(0, 0.0, particles(0));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.xdmf"));
+  const hid_t f = H5Fopen((dir / "run.h5.partial").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_string_attr(f, "status"), "running");
+  EXPECT_EQ(read_doubles(f, "/snapshots/0000000/id"), (std::vector<double>{10, 20, 30}));
+  H5Fclose(f);
+}
+
+TEST(RunWriter, InterruptedStatusAndStaleOutputsRemoved) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "summary.json", "{\"stale\": true}");
+  RunWriter w(dir, scene(), info());
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  RunSummary s;
+  s.status = "interrupted";
+  w.finish(s);
+  const auto j = nlohmann::json::parse(test::read_file(dir / "summary.json"));
+  EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_TRUE(j["final_energies"].empty());
+  EXPECT_EQ(j["snapshots"], 0);
+}
+
+TEST(RunWriter, MisuseIsAnInternalError) {
+  const auto dir = test::scratch_dir();
+  RunWriter w(dir, scene(), info());
+  SeriesSample s = sample(0);
+  s.wall_loads.pop_back();
+  EXPECT_THROW(w.append_series(s), std::invalid_argument);
+  RunSummary bad;
+  bad.status = "done";
+  EXPECT_THROW(w.finish(bad), std::invalid_argument);
+  w.finish(RunSummary{});
+  EXPECT_THROW(w.finish(RunSummary{}), std::logic_error);
+}
+
+}  // namespace
+}  // namespace pfw::io
