@@ -37,6 +37,11 @@ target_compile_options(pfw_flags INTERFACE
   # Bitwise determinism: the compiler may not fuse a*b+c into an FMA on its own
   # (the result would then depend on the target and optimisation level).
   -ffp-contract=off)
+# GCC 12 misfires -Wrestrict and -Wmaybe-uninitialized on std::string copies
+# at -O2 (GCC PRs 105329, 107138): false positives, fixed in GCC 13.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(pfw_flags INTERFACE -Wno-restrict -Wno-maybe-uninitialized)
+endif()
 if(PFW_WARNINGS_AS_ERRORS)
   target_compile_options(pfw_flags INTERFACE -Werror)
 endif()

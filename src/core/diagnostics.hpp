@@ -12,6 +12,7 @@ namespace pfw {
 // Energies in joules. Kinetic and elastic are states; the dissipated and work
 // terms are running integrals since the start of the run. The balance
 //   kinetic + elastic + potential + dissipated_total - work_by_walls = const
+//   - work_by_walls - work_by_stiffness_change
 // closes up to the integrator's error (tests/core/test_energy.cpp).
 struct EnergyLedger {
   double kinetic_translational_j = 0.0;
@@ -25,6 +26,11 @@ struct EnergyLedger {
   double dissipated_sliding_friction_j = 0.0;
   double dissipated_rolling_j = 0.0;
   double work_by_walls_j = 0.0;         // work the moving walls did on the particles
+  // Energy the tangential and rolling springs gained because their
+  // stiffness follows the overlap (Mindlin history model; kernels/.../
+  // mindlin_tangential.hpp). Not physical work: the model's own imbalance,
+  // reported so that the balance closes and its size is visible.
+  double work_by_stiffness_change_j = 0.0;
 
   double dissipated_total_j() const {
     return dissipated_normal_damping_j + dissipated_tangential_damping_j +

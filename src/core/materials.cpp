@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "pfw/kernels/restitution_calibration.hpp"
 #include "pfw/kernels/viscoelastic_damping.hpp"
 
 namespace pfw {
@@ -26,9 +25,9 @@ MaterialTable::MaterialTable(const std::vector<MaterialConfig>& materials,
       p.mu = std::sqrt(m1.sliding_friction * m2.sliding_friction);
       p.mu_r = contact.rolling == RollingModel::none
                    ? 0.0 : std::sqrt(m1.rolling_friction * m2.rolling_friction);
-      p.beta_n = contact.normal_damping == NormalDampingModel::tsuji
-                     ? k::tsuji_beta(p.restitution)
-                     : k::exact_restitution_beta(p.restitution);
+      // Tsuji's beta gives the Hertzian contact exactly this restitution
+      // (tests/core/test_contact_physics.cpp, Restitution.TsujiFormIsExactForHertz).
+      p.beta_n = k::tsuji_beta(p.restitution);
       p.beta_t = contact.tangential_damping_factor * p.beta_n;
       pairs_[a * n + b] = p;
     }

@@ -53,7 +53,7 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<std::vector<std::uint32_t>> bj(nblocks);
   std::vector<std::vector<std::uint32_t>> bcount(nblocks);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1)
   for (std::size_t b = 0; b < nblocks; ++b) {
     const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
     std::vector<std::uint32_t>& js = bj[b];

@@ -15,7 +15,7 @@ void Particles::resize(std::size_t n) {
   id.resize(n); species.resize(n);
   for (auto* v : {&radius_m, &mass_kg, &inv_mass_per_kg, &inv_inertia_per_kg_m2, &x_m, &y_m, &z_m,
                   &vx_mps, &vy_mps, &vz_mps, &wx_radps, &wy_radps, &wz_radps, &fx_n, &fy_n, &fz_n,
-                  &tx_nm, &ty_nm, &tz_nm})
+                  &tx_nm, &ty_nm, &tz_nm, &ext_fx_n, &ext_fy_n, &ext_fz_n})
     v->resize(n, 0.0);
 }
 
@@ -23,7 +23,7 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   apply(id, order); apply(species, order);
   for (auto* v : {&radius_m, &mass_kg, &inv_mass_per_kg, &inv_inertia_per_kg_m2, &x_m, &y_m, &z_m,
                   &vx_mps, &vy_mps, &vz_mps, &wx_radps, &wy_radps, &wz_radps, &fx_n, &fy_n, &fz_n,
-                  &tx_nm, &ty_nm, &tz_nm})
+                  &tx_nm, &ty_nm, &tz_nm, &ext_fx_n, &ext_fy_n, &ext_fz_n})
     apply(*v, order);
 }
 

@@ -17,6 +17,7 @@ struct Particles {
   std::vector<double> wx_radps, wy_radps, wz_radps;   // angular velocity
   std::vector<double> fx_n, fy_n, fz_n;     // total force of the current step
   std::vector<double> tx_nm, ty_nm, tz_nm;  // total torque of the current step
+  std::vector<double> ext_fx_n, ext_fy_n, ext_fz_n;  // external force set by the caller (a load, a probe)
 
   std::size_t size() const { return id.size(); }
   void resize(std::size_t n);

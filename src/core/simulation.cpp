@@ -12,6 +12,10 @@ namespace pfw {
 namespace {
 constexpr std::size_t kPairBlock = 4096;      // fixed block sizes: reductions in
 constexpr std::size_t kParticleBlock = 1024;  // block order are thread-count independent
+// Below this many items a loop runs on one thread: waking a team costs more
+// than the work (and much more on a loaded machine). Results are unchanged,
+// since the blocks, not the threads, fix the order of every sum.
+constexpr std::size_t kParallelMin = 2048;
 
 std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
 }  // namespace
@@ -50,7 +54,7 @@ void Simulation::kick_drift() {
   Particles& q = parts_;
   const double dt = p_.step_s;
   const std::size_t n = q.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     const double im = q.inv_mass_per_kg[i], ii = q.inv_inertia_per_kg_m2[i];
     q.vx_mps[i] = k::half_kick(q.vx_mps[i], q.fx_n[i] * im, dt);
@@ -68,7 +72,7 @@ void Simulation::kick_drift() {
 bool Simulation::needs_rebuild() const {
   const std::size_t n = parts_.size();
   double max2 = 0.0;  // max is order-independent: safe to reduce across threads
-#pragma omp parallel for schedule(static) reduction(max : max2)
+#pragma omp parallel for schedule(static) reduction(max : max2) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = parts_.x_m[i] - xref_[i], dy = parts_.y_m[i] - yref_[i], dz = parts_.z_m[i] - zref_[i];
     max2 = std::max(max2, dx * dx + dy * dy + dz * dz);
@@ -162,7 +166,7 @@ void Simulation::pair_forces() {
   const std::size_t nb = blocks(np, kPairBlock);
   pair_block_sums_.assign(nb, Sums{});
   const double dt = p_.step_s;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     const std::size_t k1 = std::min(np, (b + 1) * kPairBlock);
@@ -194,6 +198,7 @@ void Simulation::pair_forces() {
       s.elastic_n += o.elastic_normal_j; s.elastic_t += o.elastic_tangential_j; s.elastic_r += o.elastic_rolling_j;
       s.diss_n += o.dissipated_normal_j; s.diss_t += o.dissipated_tangential_damping_j;
       s.diss_f += o.dissipated_friction_j; s.diss_r += o.dissipated_rolling_j;
+      s.work_stiffness += o.stiffness_work_j;
       ++s.contacts;
     }
     pair_block_sums_[b] = s;
@@ -209,14 +214,14 @@ void Simulation::particle_pass(bool kick) {
   part_block_loads_.assign(nb * nw, WallLoad{});
   const double dt = p_.step_s;
   const k::Vec3 grav = p_.gravity_mps2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     WallLoad* loads = part_block_loads_.data() + b * nw;
     const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
     for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
       const double m = q.mass_kg[i], r = q.radius_m[i];
-      k::Vec3 f = m * grav, t{};
+      k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
       // Pairs: as i, then as j, each in ascending pair order.
       for (std::uint32_t kk = pairs_.first[i]; kk < pairs_.first[i + 1]; ++kk) {
         f += pair_force_[kk].force_on_i_n;
@@ -260,6 +265,7 @@ void Simulation::particle_pass(bool kick) {
           s.elastic_n += o.elastic_normal_j; s.elastic_t += o.elastic_tangential_j; s.elastic_r += o.elastic_rolling_j;
           s.diss_n += o.dissipated_normal_j; s.diss_t += o.dissipated_tangential_damping_j;
           s.diss_f += o.dissipated_friction_j; s.diss_r += o.dissipated_rolling_j;
+          s.work_stiffness += o.stiffness_work_j;
           s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
           ++s.contacts;
         }
@@ -286,7 +292,7 @@ void Simulation::reduce() {
   auto add = [](Sums& a, const Sums& b) {
     a.elastic_n += b.elastic_n; a.elastic_t += b.elastic_t; a.elastic_r += b.elastic_r;
     a.diss_n += b.diss_n; a.diss_t += b.diss_t; a.diss_f += b.diss_f; a.diss_r += b.diss_r;
-    a.work_walls += b.work_walls; a.contacts += b.contacts;
+    a.work_walls += b.work_walls; a.work_stiffness += b.work_stiffness; a.contacts += b.contacts;
   };
   for (const Sums& s : pair_block_sums_) add(tot, s);
   const std::int64_t pair_contacts = tot.contacts;
@@ -297,6 +303,7 @@ void Simulation::reduce() {
   ledger_.dissipated_sliding_friction_j += tot.diss_f;
   ledger_.dissipated_rolling_j += tot.diss_r;
   ledger_.work_by_walls_j += tot.work_walls;
+  ledger_.work_by_stiffness_change_j += tot.work_stiffness;
   last_ = tot;
   last_.contacts = pair_contacts;
   last_wall_contacts_ = walls_only.contacts;

@@ -66,7 +66,7 @@ private:
   static constexpr int kWallSlots = 6;
   struct Sums {       // one block's contributions to the step totals
     double elastic_n = 0, elastic_t = 0, elastic_r = 0;
-    double diss_n = 0, diss_t = 0, diss_f = 0, diss_r = 0, work_walls = 0;
+    double diss_n = 0, diss_t = 0, diss_f = 0, diss_r = 0, work_walls = 0, work_stiffness = 0;
     std::int64_t contacts = 0;
   };
 

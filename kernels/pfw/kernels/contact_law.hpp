@@ -31,6 +31,8 @@ struct ContactCoeffs {
 struct ContactHistory {
   Vec3 tangential_m;   // Mindlin spring displacement xi
   Vec3 rolling_nm;     // EPSD rolling torque
+  double tangential_stiffness_n_per_m = 0;  // S_t of the previous step
+  double rolling_stiffness_nm_per_rad = 0;  // k_r of the previous step
 };
 
 struct ContactOut {
@@ -40,6 +42,7 @@ struct ContactOut {
   double elastic_normal_j = 0, elastic_tangential_j = 0, elastic_rolling_j = 0;
   double dissipated_normal_j = 0, dissipated_tangential_damping_j = 0;
   double dissipated_friction_j = 0, dissipated_rolling_j = 0;
+  double stiffness_work_j = 0;  // energy the springs gained from their stiffness following the overlap
 };
 
 // g: geometry (overlap > 0); v_rel: velocity of i relative to j at the
@@ -63,17 +66,19 @@ PFW_HD inline ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, Vec3
   const double s_t = mindlin_stiffness_n_per_m(d, c.r_eff_m, c.g_eff_pa);
   const double gamma_t = damping_coefficient_ns_per_m(c.beta_t, s_t, c.m_eff_kg);
   const double f_cap = f_n > 0.0 ? f_n : 0.0;  // Coulomb cap from the compressive force
-  const TangentialOut t = mindlin_tangential(h.tangential_m, n, v_t, dt_s, s_t, gamma_t, c.mu, f_cap);
+  const TangentialOut t = mindlin_tangential(h.tangential_m, h.tangential_stiffness_n_per_m, n, v_t, dt_s, s_t, gamma_t, c.mu, f_cap);
   o.force_tangential_n = t.force_n;
   o.elastic_tangential_j = t.elastic_j;
   o.dissipated_friction_j = t.dissipated_friction_j;
   o.dissipated_tangential_damping_j = t.dissipated_damping_j;
+  o.stiffness_work_j = t.stiffness_work_j;
 
   if (c.mu_r > 0.0) {
-    const RollingOut r = epsd_rolling(h.rolling_nm, n, w_rel, dt_s, s_n, c.mu_r, c.r_eff_m, f_cap);
+    const RollingOut r = epsd_rolling(h.rolling_nm, h.rolling_stiffness_nm_per_rad, n, w_rel, dt_s, s_n, c.mu_r, c.r_eff_m, f_cap);
     o.rolling_torque_nm = r.torque_nm;
     o.elastic_rolling_j = r.elastic_j;
     o.dissipated_rolling_j = r.dissipated_j;
+    o.stiffness_work_j += r.stiffness_work_j;
   }
   o.force_n = f_n * n + t.force_n;
   return o;

@@ -30,35 +30,45 @@ PFW_HD inline Vec3 rotate_into_tangent_plane(Vec3 h, Vec3 n) {
 
 struct TangentialOut {
   Vec3 force_n;                      // tangential force on body i
-  double dissipated_friction_j = 0;  // spring energy removed by slip this step
+  double dissipated_friction_j = 0;  // work of the sliding force not kept by the spring
   double dissipated_damping_j = 0;   // tangential dashpot, this step
   double elastic_j = 0;              // spring energy after the step
+  // Energy the spring gained because its stiffness followed the overlap
+  // (1/2 |xi|^2 (S_t - S_t,prev)): the Mindlin history model is not
+  // conservative under a changing normal load, and the ledger says so.
+  double stiffness_work_j = 0;
 };
 
-// xi: history (in/out); n: unit normal (from j to i); v_t: tangential relative
-// velocity of i with respect to j at the contact point; fn_n: normal force
-// magnitude used for the Coulomb cap (>= 0).
-PFW_HD inline TangentialOut mindlin_tangential(Vec3& xi, Vec3 n, Vec3 v_t, double dt_s,
+// xi: history (in/out); s_t_prev: the stiffness of the previous step (in/out,
+// 0 for a new contact); n: unit normal (from j to i); v_t: tangential
+// relative velocity of i with respect to j at the contact point; fn_n: normal
+// force magnitude used for the Coulomb cap (>= 0).
+//
+// Slip follows LIGGGHTS' rule: the force is the trial force scaled to the
+// cap, carried by the spring alone (xi = -F_t / S_t), the dashpot being off
+// while the contact slides. (LAMMPS instead keeps the dashpot inside the cap;
+// its spring then holds an energy that only cancels the dashpot's force.)
+PFW_HD inline TangentialOut mindlin_tangential(Vec3& xi, double& s_t_prev, Vec3 n, Vec3 v_t, double dt_s,
                                                double s_t_n_per_m, double gamma_t_ns_per_m,
                                                double mu, double fn_n) {
   TangentialOut out;
   xi = rotate_into_tangent_plane(xi, n);
-  const double u_old = 0.5 * s_t_n_per_m * norm2(xi);
+  const double xi2_old = norm2(xi);
+  out.stiffness_work_j = 0.5 * xi2_old * (s_t_n_per_m - s_t_prev);
+  s_t_prev = s_t_n_per_m;
+  const double u_old = 0.5 * s_t_n_per_m * xi2_old;
   xi += dt_s * v_t;
-  const Vec3 f_damp = -gamma_t_ns_per_m * v_t;
-  Vec3 f = -s_t_n_per_m * xi + f_damp;
+  Vec3 f = -s_t_n_per_m * xi - gamma_t_ns_per_m * v_t;
   const double cap = mu * fn_n;
   const double f2 = norm2(f);
-  out.dissipated_damping_j = gamma_t_ns_per_m * norm2(v_t) * dt_s;
   if (f2 > cap * cap) {
     f = (f2 > 0.0 ? cap / std::sqrt(f2) : 0.0) * f;
-    xi = (s_t_n_per_m > 0.0 ? -1.0 / s_t_n_per_m : 0.0) * (f - f_damp);
-    // Energy balance of the slipping step: the work the capped force takes
-    // from the relative motion, less what the spring keeps, is dissipated;
-    // the dashpot's share is gamma_t v_t^2 dt, the rest is sliding friction.
-    const double u_cap = 0.5 * s_t_n_per_m * norm2(xi);
-    const double total = -dot(f, v_t) * dt_s - (u_cap - u_old);
-    out.dissipated_friction_j = total - out.dissipated_damping_j;
+    xi = (s_t_n_per_m > 0.0 ? -1.0 / s_t_n_per_m : 0.0) * f;
+    // Energy balance of the sliding step: the work the capped force takes
+    // from the relative motion, less what the spring keeps, is friction.
+    out.dissipated_friction_j = -dot(f, v_t) * dt_s - (0.5 * s_t_n_per_m * norm2(xi) - u_old);
+  } else {
+    out.dissipated_damping_j = gamma_t_ns_per_m * norm2(v_t) * dt_s;
   }
   out.elastic_j = 0.5 * s_t_n_per_m * norm2(xi);
   out.force_n = f;

@@ -18,16 +18,21 @@ struct RollingOut {
   Vec3 torque_nm;                    // on body i (body j gets the opposite)
   double dissipated_j = 0;           // spring energy removed at the cap
   double elastic_j = 0;              // spring energy after the step
+  double stiffness_work_j = 0;       // |M|^2/2 (1/k_r - 1/k_r,prev): k_r follows the overlap
 };
 
-PFW_HD inline RollingOut epsd_rolling(Vec3& m_hist, Vec3 n, Vec3 omega_rel_radps, double dt_s,
+// m_hist, k_r_prev: torque and stiffness of the previous step (in/out).
+PFW_HD inline RollingOut epsd_rolling(Vec3& m_hist, double& k_r_prev, Vec3 n, Vec3 omega_rel_radps, double dt_s,
                                       double s_n_n_per_m, double mu_r, double r_eff_m,
                                       double fn_n) {
   RollingOut out;
   const double k_r = 2.25 * s_n_n_per_m * mu_r * mu_r * r_eff_m * r_eff_m;
-  if (k_r <= 0.0) { m_hist = Vec3{}; return out; }
+  if (k_r <= 0.0) { m_hist = Vec3{}; k_r_prev = 0.0; return out; }
   const Vec3 w_roll = omega_rel_radps - dot(omega_rel_radps, n) * n;
   m_hist = rotate_into_tangent_plane(m_hist, n);
+  // At fixed torque the spring energy |M|^2/(2 k_r) changes with k_r.
+  if (k_r_prev > 0.0) out.stiffness_work_j = 0.5 * norm2(m_hist) * (1.0 / k_r - 1.0 / k_r_prev);
+  k_r_prev = k_r;
   m_hist -= (k_r * dt_s) * w_roll;
   const double cap = mu_r * r_eff_m * fn_n;
   const double m2 = norm2(m_hist);

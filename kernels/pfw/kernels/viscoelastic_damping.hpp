@@ -4,9 +4,10 @@
 // and LIGGGHTS (`model hertz`):
 //   gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*),  beta = ln e / sqrt(ln^2 e + pi^2)
 // and F_damp = -gamma_n v_n. Because S_n grows as delta^(1/2), gamma_n grows as
-// delta^(1/4); the restitution this gives is speed-independent but is not e
-// exactly (Antypov & Elliott 2011, EPL 94:50004). restitution_calibration.hpp
-// solves for the beta that gives e exactly.
+// delta^(1/4); the restitution is then independent of the impact speed, and
+// with this beta it is e itself: the dimensionless impact equation rebounds
+// at e to 1e-7 (tests/analytic/damped_hertz.hpp; Antypov & Elliott 2011,
+// EPL 94:50004, give the analytical solution).
 #include <cmath>
 
 #include "pfw/kernels/config.hpp"

@@ -1,26 +1,25 @@
 #pragma once
-// Solves for the damping parameter beta of the Tsuji force law
-// (viscoelastic_damping.hpp) that gives a head-on restitution of exactly e.
+// Test oracle: the restitution of the Tsuji-damped Hertz impact, computed
+// from the dimensionless equation of motion, independently of the DEM code.
 //
 // With F = -(4/3)E* sqrt(R*) d^(3/2) - gamma_n(d) d' and gamma_n from Tsuji's
 // form, scaling d by d0 = (m* v0^2 / K)^(2/5), K = (4/3)E* sqrt(R*), and time by
 // d0/v0 gives the parameter-free equation
 //     x'' = -x^(3/2) - g x^(1/4) x',   x(0) = 0, x'(0) = 1,   g = sqrt(5) |beta|,
 // so the restitution e = -x'(t_end) at separation depends on beta alone
-// (Antypov & Elliott 2011; Thornton, Cummins & Cleary 2013 tabulate it). This
-// is set-up code (called once per material pair), not a per-contact kernel.
+// (Antypov & Elliott 2011). With Tsuji's beta(e) it returns e itself to
+// 1e-7 (tests/core/test_contact_physics.cpp), so the law needs no calibration.
 #include <cmath>
 
-#include "pfw/kernels/config.hpp"
 
-namespace pfw::k {
+namespace pfw::analytic {
 
 // Restitution of the dimensionless Hertz-Tsuji impact with damping g, by
 // classical RK4 at step h (dimensionless contact time is ~3.22). Separation is
 // located by linear interpolation of the last step. The singular x^(1/4) at
 // the start limits RK4 to low order there; h = 1e-4 gives e to ~1e-6
 // (tests/kernels/test_restitution_calibration.cpp checks against halving h).
-PFW_HD inline double hertz_tsuji_restitution(double g, double h = 1e-4) {
+inline double damped_hertz_restitution(double g, double h = 1e-4) {
   auto acc = [g](double x, double v) {
     const double xp = x > 0.0 ? x : 0.0;
     return -xp * std::sqrt(xp) - g * std::sqrt(std::sqrt(xp)) * v;
@@ -43,17 +42,4 @@ PFW_HD inline double hertz_tsuji_restitution(double g, double h = 1e-4) {
   return 0.0;  // never separates (not reached for finite g)
 }
 
-// beta <= 0 for which hertz_tsuji_restitution(sqrt(5)|beta|) == e, by
-// bisection (e decreases monotonically with g). e = 1 gives 0.
-PFW_HD inline double exact_restitution_beta(double restitution) {
-  if (restitution >= 1.0) return 0.0;
-  double lo = 0.0, hi = 1.0;
-  while (hertz_tsuji_restitution(hi) > restitution) hi *= 2.0;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (hertz_tsuji_restitution(mid) > restitution) lo = mid; else hi = mid;
-  }
-  return -0.5 * (lo + hi) / 2.2360679774997897 /* sqrt(5) */;
-}
-
-}  // namespace pfw::k
+}  // namespace pfw::analytic

@@ -1,0 +1,99 @@
+#pragma once
+// Small scenes for the core tests, built from the config structs directly
+// (no YAML), so each test states its physics in a few lines.
+#include <memory>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "core/simulation.hpp"
+#include "pfw/kernels/integrator.hpp"
+
+namespace pfw::testing {
+
+inline MaterialConfig material(double restitution, double mu, double e_pa = 1e7, double nu = 0.3,
+                               double rho = 900.0, double mu_r = 0.0) {
+  MaterialConfig m;
+  m.name = "m";
+  m.density_kg_per_m3 = rho;
+  m.youngs_modulus_pa = e_pa;
+  m.poisson_ratio = nu;
+  m.restitution = restitution;
+  m.sliding_friction = mu;
+  m.rolling_friction = mu_r;
+  return m;
+}
+
+struct SphereInit {
+  k::Vec3 x, v, w;
+  double r = 0.00635;
+};
+
+inline Particles make_particles(const std::vector<SphereInit>& s, double rho) {
+  Particles p;
+  p.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double r = s[i].r, m = rho * 4.0 / 3.0 * M_PI * r * r * r;
+    p.id[i] = static_cast<std::int64_t>(i) + 1;
+    p.species[i] = 0;
+    p.radius_m[i] = r;
+    p.mass_kg[i] = m;
+    p.inv_mass_per_kg[i] = 1.0 / m;
+    p.inv_inertia_per_kg_m2[i] = 1.0 / k::solid_sphere_inertia(m, r);
+    p.x_m[i] = s[i].x.x; p.y_m[i] = s[i].x.y; p.z_m[i] = s[i].x.z;
+    p.vx_mps[i] = s[i].v.x; p.vy_mps[i] = s[i].v.y; p.vz_mps[i] = s[i].v.z;
+    p.wx_radps[i] = s[i].w.x; p.wy_radps[i] = s[i].w.y; p.wz_radps[i] = s[i].w.z;
+  }
+  return p;
+}
+
+inline WallConfig plane_wall(k::Vec3 point, k::Vec3 normal) {
+  WallConfig w;
+  w.name = "plane";
+  w.kind = WallKind::plane;
+  w.material = "m";
+  w.point_m = {point.x, point.y, point.z};
+  w.normal = {normal.x, normal.y, normal.z};
+  return w;
+}
+
+struct SceneSpec {
+  std::vector<SphereInit> spheres;
+  MaterialConfig mat = material(1.0, 0.0);
+  ContactConfig contact;
+  std::vector<WallConfig> walls;
+  std::vector<TriangleMesh> meshes;
+  k::Vec3 gravity;
+  double dt_s = 0.0;        // 0: 0.15 T_R
+  double skin_m = 0.003175;
+};
+
+inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
+  SceneConfig cfg;
+  cfg.materials = {s.mat};
+  cfg.contact = s.contact;
+  cfg.walls = s.walls;
+  for (auto& w : cfg.walls) w.material = s.mat.name;
+  std::vector<std::string> names{s.mat.name};
+  SimulationParams sp;
+  double rmin = 1e300;
+  for (const auto& q : s.spheres) rmin = std::min(rmin, q.r);
+  sp.step_s = s.dt_s > 0 ? s.dt_s : 0.15 * rayleigh_time_s(s.mat, rmin);
+  sp.skin_m = s.skin_m;
+  sp.gravity_mps2 = s.gravity;
+  return std::make_unique<Simulation>(make_particles(s.spheres, s.mat.density_kg_per_m3),
+                                      make_walls(cfg, s.meshes, names), MaterialTable(cfg.materials, cfg.contact), sp);
+}
+
+inline double total_energy(const EnergyLedger& e) {
+  return e.kinetic_total_j() + e.elastic_total_j() + e.potential_gravity_j + e.dissipated_total_j() -
+         e.work_by_walls_j - e.work_by_stiffness_change_j;
+}
+
+// Index of the particle with a given id (the core re-sorts its storage).
+inline std::size_t slot_of(const Particles& p, std::int64_t id) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] == id) return i;
+  return p.size();
+}
+
+}  // namespace pfw::testing
