@@ -17,30 +17,36 @@ gtest_discover_tests(pfw_io_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} 
 # anything under --out.
 option(PFW_CLI_RUN_READY "Register the pfwheel-run bad-config tests" ON)
 if(PFW_CLI_RUN_READY)
-  set(bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
-  # name | config | expected substring of stderr | --set (optional)
-  set(cases
-    "unknown_key|unknown_key.yaml|walls[1].motoin: unknown key (allowed:|"
-    "wrong_type|wrong_type.yaml|time.duration_s: value 'a tenth': must be a number > 0|"
-    "negative_radius|negative_radius.yaml|particles.radius_m: value '-0.00635': must be > 0|"
-    "missing_section|missing_section.yaml|materials: required section is missing|"
-    "bad_restitution|bad_restitution.yaml|materials[0].restitution: value '1.5': must be in (0, 1]|"
-    "not_yaml|not_yaml.yaml|: line 6: not valid YAML:|"
-    "bad_enum|bad_enum.yaml|contact.normal_damping: value 'hooke': must be one of exact_restitution, tsuji|"
-    "unknown_material|unknown_material.yaml|walls[0].material: value 'steel': no material of that name (defined: pp)|"
-    "short_vector|short_vector.yaml|gravity_mps2: value '[0, -9.81]': must be a list of exactly 3 numbers|"
-    "missing_mesh|missing_mesh.yaml|walls[2].mesh_file: value 'no_such_mesh.stl': must name an existing file|"
-    "bad_set_path|good.yaml|--set walls[0].motoin.rpm=44: no key 'walls[0].motoin' in the config schema|walls[0].motoin.rpm=44"
-    "bad_set_value|good.yaml|particles.count: value '-5': must be >= 1 (value from --set)|particles.count=-5")
-  foreach(c IN LISTS cases)
-    string(REPLACE "|" ";" f "${c}")
-    list(GET f 0 name)
-    list(GET f 1 config)
-    list(GET f 2 expect)
-    list(GET f 3 set)
+  # One call per case: name, config under bad_configs/, a literal substring the
+  # error message must contain, and an optional --set. (A function, not a CMake
+  # list of cases: the messages' unbalanced brackets would split a list wrongly.)
+  function(pfw_bad_config name config expect)
+    set(set_arg "")
+    if(ARGC GREATER 3)
+      set(set_arg "${ARGV3}")
+    endif()
     add_test(NAME io.cli_bad_config.${name}
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pfwheel> -DCONFIG=${bad}/${config}
-                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bad_config_out/${name} "-DEXPECT=${expect}" "-DSET=${set}"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pfwheel>
+                     -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/bad_configs/${config}
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bad_config_out/${name} "-DEXPECT=${expect}" "-DSET=${set_arg}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_config.cmake)
-  endforeach()
+  endfunction()
+  pfw_bad_config(unknown_key unknown_key.yaml "walls[1].motoin: unknown key (allowed:")
+  pfw_bad_config(wrong_type wrong_type.yaml "time.duration_s: value 'a tenth': must be a number > 0")
+  pfw_bad_config(negative_radius negative_radius.yaml "particles.radius_m: value '-0.00635': must be > 0")
+  pfw_bad_config(missing_section missing_section.yaml "materials: required section is missing")
+  pfw_bad_config(bad_restitution bad_restitution.yaml "materials[0].restitution: value '1.5': must be in (0, 1]")
+  pfw_bad_config(not_yaml not_yaml.yaml ": line 6: not valid YAML:")
+  pfw_bad_config(bad_enum bad_enum.yaml
+                 "contact.normal_damping: value 'hooke': must be one of exact_restitution, tsuji")
+  pfw_bad_config(unknown_material unknown_material.yaml
+                 "walls[0].material: value 'steel': no material of that name (defined: pp)")
+  pfw_bad_config(short_vector short_vector.yaml
+                 "gravity_mps2: value '[0, -9.81]': must be a list of exactly 3 numbers")
+  pfw_bad_config(missing_mesh missing_mesh.yaml
+                 "walls[2].mesh_file: value 'no_such_mesh.stl': must name an existing file")
+  pfw_bad_config(bad_set_path good.yaml
+                 "--set walls[0].motoin.rpm=44: no key 'walls[0].motoin' in the config schema" "walls[0].motoin.rpm=44")
+  pfw_bad_config(bad_set_value good.yaml
+                 "particles.count: value '-5': must be >= 1 (value from --set)" "particles.count=-5")
 endif()
