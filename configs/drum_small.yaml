@@ -1,6 +1,6 @@
 # A small, quick drum for tests and trials: 2,000 spheres of the benchmark's
 # size and material in a drum of R = 0.15 m, L = 0.1 m at 131 rpm, with the
-# exact-restitution damping (the default).
+# Tsuji damping (the default).
 time:
   duration_s: 0.5
   step_s: 0                # 0: rayleigh_fraction * Rayleigh time
@@ -8,7 +8,7 @@ time:
   seed: 1
 gravity_mps2: [0, -9.81, 0]
 contact:
-  normal_damping: exact_restitution
+  normal_damping: tsuji
   rolling: none
 materials:
   - name: pp

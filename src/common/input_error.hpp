@@ -37,5 +37,6 @@ private:
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // internal error or a failed run
 inline constexpr int kExitBadInput = 2;  // InputError: bad config, record or flag
+inline constexpr int kExitInterrupted = 130;  // stopped by SIGINT/SIGTERM, output kept (128 + SIGINT)
 
 }  // namespace pfw

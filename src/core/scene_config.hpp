@@ -28,12 +28,10 @@ struct MaterialConfig {
 // How the normal damping coefficient is derived from the restitution.
 enum class NormalDampingModel {
   // Tsuji et al. (1992) coefficient as in LAMMPS `damping tsuji` and LIGGGHTS
-  // hertz: beta = ln e / sqrt(ln^2 e + pi^2). The restitution it produces is
-  // only approximately e (physics.md; Antypov & Elliott 2011).
+  // hertz: beta = ln e / sqrt(ln^2 e + pi^2). For the Hertz contact it gives
+  // the head-on restitution e exactly (tests/core, Restitution.*), so no
+  // calibrated variant is needed; the key stays for future damping laws.
   tsuji,
-  // Same force law, coefficient solved so that the head-on restitution is
-  // exactly e (kernels/pfw/kernels/restitution_calibration.hpp). Default.
-  exact_restitution,
 };
 
 enum class RollingModel {
@@ -42,7 +40,7 @@ enum class RollingModel {
 };
 
 struct ContactConfig {
-  NormalDampingModel normal_damping = NormalDampingModel::exact_restitution;
+  NormalDampingModel normal_damping = NormalDampingModel::tsuji;
   RollingModel rolling = RollingModel::none;
   // Tangential damping as a multiple of the normal damping ratio (LAMMPS
   // `tangential mindlin NULL 1.0 mu`: 1.0).

@@ -21,7 +21,7 @@ const std::vector<std::pair<std::string, WallKind>> kWallKinds{
 const std::vector<std::pair<std::string, FillKind>> kFillKinds{{"lattice", FillKind::lattice},
                                                                {"lammps_data", FillKind::lammps_data}};
 const std::vector<std::pair<std::string, NormalDampingModel>> kDampingModels{
-    {"exact_restitution", NormalDampingModel::exact_restitution}, {"tsuji", NormalDampingModel::tsuji}};
+    {"tsuji", NormalDampingModel::tsuji}};
 const std::vector<std::pair<std::string, RollingModel>> kRollingModels{{"none", RollingModel::none},
                                                                        {"epsd", RollingModel::epsd}};
 
@@ -94,7 +94,7 @@ struct SceneSchema {
                  "random seed (lattice jitter)");
 
     contact.choice("normal_damping", &ContactConfig::normal_damping, Need::optional, kDampingModels,
-                   "normal damping from restitution: exact_restitution (head-on e exact) or tsuji (LAMMPS)")
+                   "normal damping from restitution: tsuji (as LAMMPS and LIGGGHTS; exact head-on e for Hertz)")
         .choice("rolling", &ContactConfig::rolling, Need::optional, kRollingModels,
                 "rolling resistance model")
         .number("tangential_damping_factor", &ContactConfig::tangential_damping_factor, Need::optional, ge(0),

@@ -38,7 +38,7 @@ if(PFW_CLI_RUN_READY)
   pfw_bad_config(bad_restitution bad_restitution.yaml "materials[0].restitution: value '1.5': must be in (0, 1]")
   pfw_bad_config(not_yaml not_yaml.yaml ": line 6: not valid YAML:")
   pfw_bad_config(bad_enum bad_enum.yaml
-                 "contact.normal_damping: value 'hooke': must be one of exact_restitution, tsuji")
+                 "contact.normal_damping: value 'hooke': must be one of tsuji")
   pfw_bad_config(unknown_material unknown_material.yaml
                  "walls[0].material: value 'steel': no material of that name (defined: pp)")
   pfw_bad_config(short_vector short_vector.yaml

@@ -56,7 +56,7 @@ TEST(ConfigLoad, MinimalConfigGetsTheStructDefaults) {
   EXPECT_EQ(c.time.rayleigh_fraction, d.time.rayleigh_fraction);
   EXPECT_EQ(c.time.seed, d.time.seed);
   EXPECT_EQ(c.gravity_mps2, d.gravity_mps2);
-  EXPECT_EQ(c.contact.normal_damping, NormalDampingModel::exact_restitution);
+  EXPECT_EQ(c.contact.normal_damping, NormalDampingModel::tsuji);
   EXPECT_EQ(c.contact.rolling, RollingModel::none);
   EXPECT_EQ(c.contact.tangential_damping_factor, 1.0);
   ASSERT_EQ(c.materials.size(), 1u);
@@ -177,7 +177,7 @@ TEST(ConfigLoad, ShippedConfigsLoad) {
   const SceneConfig small = load_scene_config(std::filesystem::path(PFW_SOURCE_DIR) / "configs/drum_small.yaml");
   EXPECT_EQ(small.particles.count, 2000);
   EXPECT_EQ(small.walls[0].radius_m, 0.15);
-  EXPECT_EQ(small.contact.normal_damping, NormalDampingModel::exact_restitution);
+  EXPECT_EQ(small.contact.normal_damping, NormalDampingModel::tsuji);
 }
 
 // ---- One test per rule --------------------------------------------------------
@@ -298,7 +298,7 @@ TEST(ConfigRules, Ranges) {
 
 TEST(ConfigRules, Enums) {
   expect_error(load_error(kMinimal + "contact: {normal_damping: hooke}\n"), "contact.normal_damping", "hooke",
-               "must be one of exact_restitution, tsuji");
+               "must be one of tsuji");
   expect_error(load_error(kMinimal + "contact: {rolling: yes}\n"), "contact.rolling", "yes", "must be one of none, epsd");
   expect_error(load_error(with(kMinimal, "kind: cylinder", "kind: cone")), "walls[0].kind", "cone",
                "must be one of plane, disc, cylinder, mesh");

@@ -1,0 +1,78 @@
+#include "cli/scene_setup.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+
+#include "io/config_load.hpp"
+#include "io/lammps_data.hpp"
+#include "io/stl_reader.hpp"
+
+namespace pfw::cli {
+
+std::atomic<bool> g_stop_requested{false};
+
+namespace {
+extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
+}  // namespace
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides) {
+  LoadedScene out;
+  out.config = io::load_scene_config(config_file, overrides);
+  std::vector<TriangleMesh> meshes;
+  for (const WallConfig& w : out.config.walls)
+    if (w.kind == WallKind::mesh) meshes.push_back(io::read_stl(w.mesh_file, w.mesh_scale));
+  ParticleData data;
+  const bool from_file = out.config.particles.fill == FillKind::lammps_data;
+  if (from_file) data = io::read_lammps_data(out.config.particles.data_file);
+  out.scene = build_scene(out.config, meshes, from_file ? &data : nullptr);
+  return out;
+}
+
+int set_threads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+  return omp_get_max_threads();
+}
+
+double peak_rss_mb() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
+
+double wall_clock_s() {
+  using clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
+Progress::Progress(double end_time_s, bool quiet)
+    : end_time_s_(end_time_s), active_(!quiet && isatty(STDOUT_FILENO)), start_wall_s_(wall_clock_s()) {}
+
+void Progress::update(double time_s, std::int64_t steps_done) {
+  if (!active_) return;
+  const double now = wall_clock_s();
+  if (now - last_draw_s_ < 0.5) return;  // redraw twice a second at most
+  last_draw_s_ = now;
+  const double elapsed = now - start_wall_s_;
+  const double rate = elapsed > 0 ? static_cast<double>(steps_done) / elapsed : 0.0;
+  const double eta = time_s > 0 ? elapsed * (end_time_s_ - time_s) / time_s : 0.0;
+  std::printf("\r  t = %.4f / %.4f s simulated | %.0f steps/s | ETA %.0f s   ", time_s, end_time_s_, rate, eta);
+  std::fflush(stdout);
+}
+
+void Progress::finish() {
+  if (active_) { std::printf("\n"); std::fflush(stdout); }
+}
+
+}  // namespace pfw::cli
