@@ -1,10 +1,167 @@
+// pfwheel identify RECORD... [--mass KG] [--method pia|timefit] [--window S] [--json]
+// Runs the identification stage (src/ident/identify.hpp) on drop records and
+// prints the LSDOF parameters per record and, for several records, the batch
+// statistics. Every record is read and identified before anything is printed,
+// so a bad record (exit 2) leaves no partial output.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
 
 #include "cli/commands.hpp"
+#include "common/input_error.hpp"
+#include "ident/identify.hpp"
 
 namespace pfw::cli {
-void register_identify(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("identify", "(not yet implemented)");
-  sub->callback([&exit_code] { exit_code = 1; });
+namespace {
+
+using nlohmann::json;
+
+json params_json(const ident::LsdofParams& p) {
+  return json{{"zeta", p.zeta},           {"fd_hz", p.fd_hz},         {"fn_hz", p.fn_hz},
+              {"alpha_per_s", p.alpha_per_s}, {"k_N_per_m", p.k_N_per_m}, {"c_Ns_per_m", p.c_Ns_per_m}};
 }
+
+json summary_json(const ident::Summary& s) {
+  return json{{"mean", s.mean}, {"sd", s.sd}, {"lo_2sigma", s.lo_2sigma}, {"hi_2sigma", s.hi_2sigma}};
+}
+
+json record_json(const ident::IdentResult& r, const ident::Record& rec) {
+  json j = params_json(r.chosen());
+  j["file"] = r.file;
+  j["method"] = ident::method_name(r.method);
+  j["window_s"] = r.window_s;
+  j["mass_kg"] = r.mass_kg;
+  j["gravity_mps2"] = r.gravity_mps2;
+  j["fs_hz"] = r.fs_hz;
+  j["impact_time_s"] = r.impact_time_s;
+  if (r.impact.index < rec.source_line.size()) j["impact_line"] = rec.source_line[r.impact.index];
+  j["metadata"] = rec.metadata;
+  json pia = params_json(r.pia.params);
+  pia["tau_s"] = r.pia.tau_s;
+  pia["envelope_amplitude_mps2"] = r.pia.envelope.amplitude;
+  pia["alpha_sigma_per_s"] = r.pia.envelope.alpha_sigma;
+  pia["envelope_fit_s"] = {double(r.pia.envelope.first) / r.fs_hz, double(r.pia.envelope.last) / r.fs_hz};
+  j["pia"] = pia;
+  const auto& t = r.timefit;
+  json tf = params_json(t.params);
+  tf["fn_hz_sigma"] = t.fn_sigma_hz;
+  tf["zeta_sigma"] = t.zeta_sigma;
+  tf["amplitude_mps2"] = t.amplitude_mps2;
+  tf["amplitude_sigma_mps2"] = t.amplitude_sigma;
+  tf["phase_rad"] = t.phase_rad;
+  tf["phase_sigma_rad"] = t.phase_sigma;
+  tf["offset_mps2"] = t.offset_mps2;
+  tf["offset_sigma_mps2"] = t.offset_sigma;
+  tf["k_sigma_N_per_m"] = t.k_sigma;
+  tf["c_sigma_Ns_per_m"] = t.c_sigma;
+  tf["rms_residual_mps2"] = t.rms_residual_mps2;
+  tf["impact_time_s"] = rec.time_s[t.impact_index];
+  tf["converged"] = t.converged;
+  j["timefit"] = tf;
+  return j;
+}
+
+json batch_json(const ident::BatchStats& b, ident::Method m) {
+  json j{{"n", b.n},
+         {"method", ident::method_name(m)},
+         {"zeta", summary_json(b.zeta)},
+         {"fd_hz", summary_json(b.fd_hz)},
+         {"fn_hz", summary_json(b.fn_hz)},
+         {"alpha_per_s", summary_json(b.alpha_per_s)},
+         {"k_N_per_m", summary_json(b.k_N_per_m)},
+         {"c_Ns_per_m", summary_json(b.c_Ns_per_m)}};
+  if (b.zeta_normality) {
+    j["zeta_normality"] = {{"test", "shapiro-wilk (Royston 1995, AS R94)"},
+                           {"W", b.zeta_normality->w},
+                           {"p", b.zeta_normality->p},
+                           {"gaussian_at_5pct", b.zeta_normality->p >= 0.05}};
+  } else {
+    j["zeta_normality"] = nullptr;  // fewer than 3 drops, or all zeta equal
+  }
+  return j;
+}
+
+void print_table(const std::vector<ident::IdentResult>& res, const std::optional<ident::BatchStats>& batch,
+                 ident::Method m) {
+  std::printf("method: %s\n", ident::method_name(m));
+  std::printf("%-32s %8s %8s %8s %10s %12s %12s %8s\n", "file", "zeta", "fd_hz", "fn_hz", "alpha_1/s", "k_N/m",
+              "c_Ns/m", "window_s");
+  for (const auto& r : res) {
+    const auto& p = r.chosen();
+    std::string name = r.file;
+    if (name.size() > 32) name = "..." + name.substr(name.size() - 29);
+    std::printf("%-32s %8.4f %8.4f %8.4f %10.4f %12.5g %12.5g %8.3f\n", name.c_str(), p.zeta, p.fd_hz, p.fn_hz,
+                p.alpha_per_s, p.k_N_per_m, p.c_Ns_per_m, r.window_s);
+  }
+  if (batch) {
+    auto row = [](const char* name, const ident::Summary& s) {
+      std::printf("%-12s mean %12.5g  sd %12.5g  2-sigma [%12.5g, %12.5g]\n", name, s.mean, s.sd, s.lo_2sigma,
+                  s.hi_2sigma);
+    };
+    std::printf("\nbatch of %d records\n", batch->n);
+    row("zeta", batch->zeta);
+    row("fd_hz", batch->fd_hz);
+    row("fn_hz", batch->fn_hz);
+    row("alpha_per_s", batch->alpha_per_s);
+    row("k_N_per_m", batch->k_N_per_m);
+    row("c_Ns_per_m", batch->c_Ns_per_m);
+    if (batch->zeta_normality)
+      std::printf("zeta normality: Shapiro-Wilk W = %.4f, p = %.4g (%s at 5 %%)\n", batch->zeta_normality->w,
+                  batch->zeta_normality->p, batch->zeta_normality->p >= 0.05 ? "Gaussian not rejected" : "not Gaussian");
+    else
+      std::printf("zeta normality: needs at least 3 records with differing zeta\n");
+  }
+}
+
+}  // namespace
+
+void register_identify(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("identify",
+                                 "Identify the LSDOF model (zeta, fd, fn, k, c) of drop records by the thesis's PIA "
+                                 "or by a time-domain fit");
+  struct Args {
+    std::vector<std::string> records;
+    std::optional<double> mass_kg;
+    std::string method = "pia";
+    double window_s = 2.0;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  sub->add_option("RECORD", args->records, "record files (CSV, docs/identification.md)")->required();
+  sub->add_option("--mass", args->mass_kg, "wheel mass in kg (overrides the records' mass_kg)");
+  sub->add_option("--method", args->method, "estimator reported: pia (the thesis's, default) or timefit")
+      ->check(CLI::IsMember({"pia", "timefit"}));
+  sub->add_option("--window", args->window_s, "analysis window after impact, s (default 2)");
+  sub->add_flag("--json", args->json, "print one JSON object");
+  sub->callback([args, &exit_code] {
+    ident::IdentOptions opt;
+    opt.method = *ident::parse_method(args->method);
+    opt.window_s = args->window_s;
+    opt.mass_kg = args->mass_kg;
+    opt.validate();
+    std::vector<ident::Record> recs;
+    std::vector<ident::IdentResult> res;
+    for (const auto& path : args->records) {
+      recs.push_back(ident::read_record_csv(path));
+      res.push_back(ident::identify(recs.back(), opt));
+    }
+    std::optional<ident::BatchStats> batch;
+    if (res.size() > 1) batch = ident::batch_stats(res);
+    if (args->json) {
+      json out;
+      out["records"] = json::array();
+      for (std::size_t i = 0; i < res.size(); ++i) out["records"].push_back(record_json(res[i], recs[i]));
+      if (batch) out["batch"] = batch_json(*batch, opt.method);
+      std::cout << out.dump(2) << "\n";
+    } else {
+      print_table(res, batch, opt.method);
+    }
+    exit_code = kExitOk;
+  });
+}
+
 }  // namespace pfw::cli

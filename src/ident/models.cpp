@@ -8,15 +8,15 @@ namespace pfw::ident {
 
 void ExpDecayModel::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
   r.resize(Eigen::Index(t_.size()));
-  for (std::size_t i = 0; i < t_.size(); ++i) r[Eigen::Index(i)] = p[0] * std::exp(-p[1] * t_[i]) - y_[i];
+  for (std::size_t i = 0; i < t_.size(); ++i) r[Eigen::Index(i)] = (p[0] * std::exp(-p[1] * t_[i]) - y_[i]) / y_[i];
 }
 
 bool ExpDecayModel::jacobian(const Eigen::VectorXd& p, Eigen::MatrixXd& J) const {
   J.resize(Eigen::Index(t_.size()), 2);
   for (std::size_t i = 0; i < t_.size(); ++i) {
     const double e = std::exp(-p[1] * t_[i]);
-    J(Eigen::Index(i), 0) = e;
-    J(Eigen::Index(i), 1) = -p[0] * t_[i] * e;
+    J(Eigen::Index(i), 0) = e / y_[i];
+    J(Eigen::Index(i), 1) = -p[0] * t_[i] * e / y_[i];
   }
   return true;
 }

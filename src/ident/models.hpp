@@ -6,7 +6,9 @@
 
 namespace pfw::ident {
 
-// PIA step 3: A exp(-alpha t) against the Hilbert envelope y(t). Params (A, alpha).
+// PIA step 3: A exp(-alpha t) against the Hilbert envelope y(t). Params (A,
+// alpha). Residuals are relative, (A exp(-alpha t) - y) / y: every part of
+// the decay counts alike, not only its first, largest samples.
 class ExpDecayModel : public ResidualModel {
 public:
   ExpDecayModel(std::vector<double> t_s, std::vector<double> y) : t_(std::move(t_s)), y_(std::move(y)) {}

@@ -11,32 +11,41 @@ namespace pfw::ident {
 
 EnvelopeFit fit_envelope(const std::vector<double>& env, double dt_s) {
   const std::size_t n = env.size();
-  std::vector<double> t(n);
-  for (std::size_t i = 0; i < n; ++i) t[i] = double(i) * dt_s;
-  const double peak = *std::max_element(env.begin(), env.end());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int cnt = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (env[i] <= 0.1 * peak) continue;
-    const double y = std::log(env[i]);
-    sx += t[i];
-    sy += y;
-    sxx += t[i] * t[i];
-    sxy += t[i] * y;
-    ++cnt;
+  const auto peak_it = std::max_element(env.begin(), env.end());
+  const std::size_t first = std::size_t(peak_it - env.begin());
+  const double floor = kEnvelopeFloorFraction * *peak_it;
+  std::size_t last = first;
+  while (last < n && env[last] >= floor) ++last;
+  // At least 5 samples (two parameters and some redundancy), within the window.
+  last = std::min(n, std::max(last, first + 5));
+  std::vector<double> t, y;
+  for (std::size_t i = first; i < last; ++i) {
+    if (!(env[i] > 0.0)) continue;
+    t.push_back(double(i) * dt_s);
+    y.push_back(env[i]);
   }
-  double alpha0 = 1.0, a0 = peak;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double cnt = double(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double ly = std::log(y[i]);
+    sx += t[i];
+    sy += ly;
+    sxx += t[i] * t[i];
+    sxy += t[i] * ly;
+  }
+  double alpha0 = 1.0, a0 = *peak_it;
   const double det = cnt * sxx - sx * sx;
-  if (cnt >= 2 && det > 0) {
+  if (t.size() >= 2 && det > 0) {
     const double slope = (cnt * sxy - sx * sy) / det;
     alpha0 = std::max(-slope, 1e-3);
     a0 = std::exp((sy - slope * sx) / cnt);
   }
-  ExpDecayModel model(std::move(t), env);
+  ExpDecayModel model(std::move(t), std::move(y));
   Eigen::VectorXd p0(2);
   p0 << a0, alpha0;
   const FitResult fr = lm_fit(model, p0);
-  return {fr.p[0], fr.p[1], fr.sigma[0], fr.sigma[1]};
+  EnvelopeFit ef{fr.p[0], fr.p[1], fr.sigma[0], fr.sigma[1], first, last};
+  return ef;
 }
 
 PiaResult run_pia(const std::vector<double>& window, double fs_hz, double mass_kg) {

@@ -146,15 +146,19 @@ void validate_record(const Record& r) {
         (r.wheel_angle_rad && !std::isfinite((*r.wheel_angle_rad)[i])))
       throw InputError(name, r.where(i), "", "NaN or infinite value");
   }
-  const double dt = r.dt_s();
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(r.time_s[i] > r.time_s[i - 1])) throw InputError(name, r.where(i), fmt(r.time_s[i]), "time_s must increase");
+  // Every step against the first: 1e-4 of a step is far below any clock
+  // jitter that would matter at 500 Hz and far above the rounding of times
+  // printed with 6 or more significant digits.
+  const double dt = r.time_s[1] - r.time_s[0];
   for (std::size_t i = 1; i < n; ++i) {
     const double d = r.time_s[i] - r.time_s[i - 1];
-    if (!(d > 0.0)) throw InputError(name, r.where(i), fmt(r.time_s[i]), "time_s must increase");
-    // 1e-4 of a step: far below any real clock jitter that would matter at
-    // 500 Hz, far above the rounding of times printed with 6+ digits.
-    if (std::abs(d - dt) > 1e-4 * dt)
-      throw InputError(name, r.where(i), fmt(r.time_s[i]),
-                       "time_s not evenly sampled: step " + fmt(d) + " s against the mean " + fmt(dt) + " s");
+    if (std::abs(d - dt) > 1e-4 * dt) {
+      std::string rule = "time_s not evenly sampled: step ";
+      rule.append(fmt(d)).append(" s against the first step ").append(fmt(dt)).append(" s");
+      throw InputError(name, r.where(i), fmt(r.time_s[i]), rule);
+    }
   }
   if (r.wheel_angle_rad) {
     for (std::size_t i = 0; i < n; ++i) {

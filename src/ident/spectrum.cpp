@@ -10,13 +10,10 @@ namespace pfw::ident {
 Spectrum amplitude_spectrum(const std::vector<double>& x, double fs_hz, int pad_factor) {
   const std::size_t n = x.size();
   if (n < 2) throw std::invalid_argument("spectrum needs at least 2 samples");
-  double mean = 0.0;
-  for (double v : x) mean += v;
-  mean /= double(n);
   std::size_t nfft = 1;
   while (nfft < std::size_t(pad_factor) * n) nfft *= 2;
   std::vector<std::complex<double>> in(nfft, 0.0), out;
-  for (std::size_t i = 0; i < n; ++i) in[i] = x[i] - mean;
+  for (std::size_t i = 0; i < n; ++i) in[i] = x[i];
   Eigen::FFT<double> fft;
   fft.fwd(out, in);
   Spectrum s;

@@ -11,7 +11,10 @@ struct Spectrum {
 
 // Rectangular window (no taper): the record starts at impact and its first,
 // largest cycles carry the mode; a Hann taper would weight them down and move
-// the peak. The mean is removed first (a DC offset is not a mode). Zero-padded
+// the peak. The mean is not removed: the drop's acceleration integrates to
+// the velocity change, and subtracting the mean adds a window-long step whose
+// sinc ripple (zeros every 1/T) moved the peak by up to 7 % in a probe at
+// zeta 0.3; the peak search starts above DC instead (highest_peak). Zero-padded
 // to the power of two >= pad_factor * n (default 8: bin spacing fs/(8 n), so
 // 0.0625 Hz for a 2 s window at 500 Hz), which samples the continuous spectrum
 // of the finite window finely; padding adds no resolution.

@@ -1,8 +1,6 @@
 #include "ident/timefit.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numbers>
 
@@ -111,8 +109,6 @@ TimefitResult run_timefit(const TimefitInput& in) {
     // Compare candidates on the common part of their segments would be fairer,
     // but every candidate's segment ends at its window end and starts in the
     // flat free fall, so the sums are comparable to within the noise.
-    if (std::getenv("PFW_DEBUG_TIMEFIT"))
-      std::fprintf(stderr, "cand %d start fn %g z %g | fit fn %g z %g sse %g it %d\n", d, p0[0], p0[1], fr.p[0], fr.p[1], fr.sse, fr.iterations);
     if (fr.sse < best.sse) {
       best = std::move(fr);
       best_impact = std::size_t(cand);

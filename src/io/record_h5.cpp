@@ -1,0 +1,116 @@
+#include "io/record_h5.hpp"
+
+#include <hdf5.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "common/input_error.hpp"
+
+namespace pfw::io {
+namespace {
+
+// Closes an HDF5 handle on scope exit.
+struct Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+};
+
+void write_dataset(hid_t g, const char* name, const std::vector<double>& v) {
+  const hsize_t dims[1] = {hsize_t(v.size())};
+  Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
+  Handle ds{H5Dcreate2(g, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0 || H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw std::runtime_error(std::string("HDF5: cannot write dataset ") + name);
+}
+
+bool read_dataset(hid_t g, const char* name, std::vector<double>& v, const std::string& file, const std::string& where) {
+  if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return false;
+  Handle ds{H5Dopen2(g, name, H5P_DEFAULT), H5Dclose};
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  if (H5Sget_simple_extent_ndims(space.id) != 1)
+    throw InputError(file, where + "/" + name, "", "dataset must be one-dimensional");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.id, &n, nullptr);
+  v.resize(std::size_t(n));
+  if (H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw InputError(file, where + "/" + name, "", "cannot read as float64");
+  return true;
+}
+
+herr_t collect_attr(hid_t loc, const char* name, const H5A_info_t*, void* data) {
+  auto* md = static_cast<std::map<std::string, std::string>*>(data);
+  Handle a{H5Aopen(loc, name, H5P_DEFAULT), H5Aclose};
+  Handle t{H5Aget_type(a.id), H5Tclose};
+  if (H5Tget_class(t.id) != H5T_STRING) return 0;  // not metadata of ours
+  Handle mt{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(mt.id, H5T_VARIABLE);
+  char* s = nullptr;
+  if (H5Aread(a.id, mt.id, &s) < 0) return -1;
+  (*md)[name] = s ? s : "";
+  Handle space{H5Aget_space(a.id), H5Sclose};
+  H5Dvlen_reclaim(mt.id, space.id, H5P_DEFAULT, &s);
+  return 0;
+}
+
+}  // namespace
+
+void write_record_h5(const std::string& path, const std::string& group, const ident::Record& r) {
+  ident::validate_record(r);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors come back as status codes
+  const bool exists = std::filesystem::exists(path);
+  Handle f{exists ? H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT)
+                  : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+           H5Fclose};
+  if (f.id < 0) throw std::runtime_error("HDF5: cannot open " + path + " for writing");
+  if (H5Lexists(f.id, group.c_str(), H5P_DEFAULT) > 0) H5Ldelete(f.id, group.c_str(), H5P_DEFAULT);
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle g{H5Gcreate2(f.id, group.c_str(), lcpl.id, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
+  if (g.id < 0) throw std::runtime_error("HDF5: cannot create group " + group + " in " + path);
+  write_dataset(g.id, "time_s", r.time_s);
+  write_dataset(g.id, "accel_mps2", r.accel_mps2);
+  if (r.wheel_angle_rad) write_dataset(g.id, "wheel_angle_rad", *r.wheel_angle_rad);
+  Handle st{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(st.id, H5T_VARIABLE);
+  Handle scalar{H5Screate(H5S_SCALAR), H5Sclose};
+  for (const auto& [k, v] : r.metadata) {
+    Handle a{H5Acreate2(g.id, k.c_str(), st.id, scalar.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+    const char* s = v.c_str();
+    if (a.id < 0 || H5Awrite(a.id, st.id, &s) < 0) throw std::runtime_error("HDF5: cannot write attribute " + k);
+  }
+}
+
+ident::Record read_record_h5(const std::string& path, const std::string& group) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) throw InputError(path, "", "", "cannot open as an HDF5 file");
+  if (H5Lexists(f.id, group.c_str(), H5P_DEFAULT) <= 0) throw InputError(path, group, "", "no such group");
+  Handle g{H5Gopen2(f.id, group.c_str(), H5P_DEFAULT), H5Gclose};
+  ident::Record r;
+  r.source_file = path + ":" + group;
+  if (!read_dataset(g.id, "time_s", r.time_s, path, group))
+    throw InputError(path, group, "", "missing dataset 'time_s'");
+  if (!read_dataset(g.id, "accel_mps2", r.accel_mps2, path, group))
+    throw InputError(path, group, "", "missing dataset 'accel_mps2'");
+  std::vector<double> ang;
+  if (read_dataset(g.id, "wheel_angle_rad", ang, path, group)) r.wheel_angle_rad = std::move(ang);
+  hsize_t idx = 0;
+  H5Aiterate2(g.id, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &r.metadata);
+  for (const char* key : ident::kKnownMetaKeys) {
+    const auto it = r.metadata.find(key);
+    if (it != r.metadata.end() && !r.meta_number(key))
+      throw InputError(path, group + "@" + key, it->second, std::string("metadata '") + key + "' must be a finite number");
+  }
+  ident::validate_record(r);
+  return r;
+}
+
+}  // namespace pfw::io

@@ -1,0 +1,20 @@
+# Runs CMD (a ;-list), expects exit status EXPECT_RC, stderr matching
+# EXPECT_ERR (regex) and an empty stdout ("nothing written" on refusal).
+# PRE (optional ;-list): a command run first (e.g. to make a record).
+if(PRE)
+  execute_process(COMMAND ${PRE} RESULT_VARIABLE pre_rc)
+  if(NOT pre_rc EQUAL 0)
+    message(FATAL_ERROR "setup command failed (${pre_rc}): ${PRE}")
+  endif()
+endif()
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL ${EXPECT_RC})
+  message(FATAL_ERROR "expected exit ${EXPECT_RC}, got ${rc}\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(NOT err MATCHES "${EXPECT_ERR}")
+  message(FATAL_ERROR "stderr does not match '${EXPECT_ERR}':\n${err}")
+endif()
+if(NOT "${out}" STREQUAL "")
+  message(FATAL_ERROR "expected no output on stdout, got:\n${out}")
+endif()
+message(STATUS "ok: exit ${rc}: ${err}")

@@ -1,0 +1,116 @@
+// Hilbert envelope, spectrum peak, LM fit machinery, impact detection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/input_error.hpp"
+#include "ident/hilbert.hpp"
+#include "ident/impact.hpp"
+#include "ident/lm_fit.hpp"
+#include "ident/models.hpp"
+#include "ident/spectrum.hpp"
+#include "synthetic_drop.hpp"
+
+using namespace pfw;
+using namespace pfw::ident;
+
+TEST(Hilbert, EnvelopeOfPeriodicSineIsFlat) {
+  // A whole number of periods: the DFT's periodic view is exact, no end effect.
+  std::vector<double> x(1000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * std::cos(2 * std::numbers::pi * 10.0 * double(i) / 1000.0 + 0.3);
+  const auto z = analytic_signal(x);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_NEAR(z[i].real(), x[i], 1e-12);
+    EXPECT_NEAR(std::abs(z[i]), 3.0, 1e-12);
+    EXPECT_NEAR(z[i].imag(), 3.0 * std::sin(2 * std::numbers::pi * 10.0 * double(i) / 1000.0 + 0.3), 1e-12);
+  }
+}
+
+TEST(Hilbert, OddLengthAndEndDistortionOfTransient) {
+  std::vector<double> x(999);
+  const double s = 3.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = double(i) / 500.0;
+    x[i] = std::exp(-s * t) * std::cos(2 * std::numbers::pi * 8.0 * t);
+  }
+  const auto e = hilbert_envelope(x);
+  // Mid-record the envelope follows exp(-s t) to a few per cent ...
+  for (std::size_t i = 300; i < 600; ++i) EXPECT_NEAR(e[i] / std::exp(-s * double(i) / 500.0), 1.0, 0.05);
+  // ... while at the start, where the transient begins abruptly, it does not
+  // (the end distortion the docs describe).
+  EXPECT_GT(std::abs(e[0] - 1.0), 0.1);
+}
+
+TEST(Spectrum, PeakOfSineWithInterpolation) {
+  std::vector<double> x(1000);
+  const double f0 = 3.987;  // off the bin grid
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * f0 * double(i) / 500.0);
+  const auto sp = amplitude_spectrum(x, 500.0);
+  EXPECT_DOUBLE_EQ(sp.f_hz[1] - sp.f_hz[0], 500.0 / 8192.0);  // 8x padding to a power of 2
+  const auto pk = highest_peak(sp, 0.5);
+  // 0.02 Hz, 1 % of the 1/T = 0.5 Hz resolution: the parabola through a sinc
+  // main lobe (not a Gaussian) and the negative-frequency image bias it by ~0.01 Hz.
+  EXPECT_NEAR(pk.f_hz, f0, 0.02);
+}
+
+TEST(LmFit, RecoversExponentialAndCovariance) {
+  // Noise-free: exact recovery; the covariance then has s = 0.
+  std::vector<double> t, y;
+  for (int i = 0; i < 200; ++i) {
+    t.push_back(i * 0.01);
+    y.push_back(5.0 * std::exp(-1.7 * i * 0.01));
+  }
+  ExpDecayModel m(t, y);
+  Eigen::VectorXd p0(2);
+  p0 << 1.0, 0.2;
+  const auto fr = lm_fit(m, p0);
+  EXPECT_TRUE(fr.converged);
+  EXPECT_NEAR(fr.p[0], 5.0, 1e-8);
+  EXPECT_NEAR(fr.p[1], 1.7, 1e-8);
+  EXPECT_EQ(fr.dof, 198);
+}
+
+TEST(LmFit, NumericJacobianMatchesAnalytic) {
+  std::vector<double> t{0.0, 0.1, 0.5, 1.0}, y{2.0, 1.5, 0.9, 0.4};
+  ExpDecayModel m(t, y);
+  Eigen::VectorXd p(2);
+  p << 2.2, 0.8;
+  Eigen::MatrixXd Ja;
+  ASSERT_TRUE(m.jacobian(p, Ja));
+  EXPECT_LT((numeric_jacobian(m, p) - Ja).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(Impact, FindsTheImpactSample) {
+  for (double fn : {3.0, 12.0, 25.0}) {
+    for (double z : {0.02, 0.3, 0.9}) {
+      test::DropSpec s;
+      s.fn_hz = fn;
+      s.zeta = z;
+      const auto rec = test::make_drop(s);
+      const auto imp = detect_impact(rec, 9.81);
+      const auto truth = std::size_t(std::ceil(test::impact_time(s) * s.fs_hz));  // first sample after impact
+      // Never early; late by at most 12 samples (a slow rise at 3 Hz, zeta
+      // 0.02 needs ~6 to clear the 4-sigma band), which timefit's impact
+      // search (24 ms) covers.
+      EXPECT_GE(imp.index, truth) << fn << " " << z;
+      EXPECT_LE(imp.index, truth + 12) << fn << " " << z;
+      EXPECT_NEAR(imp.fall_level_mps2, -9.81, 1.0);
+    }
+  }
+}
+
+TEST(Impact, NoFreeFallIsRefusedWithLine) {
+  test::DropSpec s;
+  auto rec = test::make_drop(s);
+  for (double& a : rec.accel_mps2) a *= 0.01;
+  rec.source_line.resize(rec.size());
+  for (std::size_t i = 0; i < rec.size(); ++i) rec.source_line[i] = i + 2;
+  try {
+    detect_impact(rec, 9.81);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no impact found"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where(), "line " + std::to_string(rec.size() + 1));
+  }
+}
