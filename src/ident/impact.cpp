@@ -63,11 +63,24 @@ Impact detect_impact(const Record& r, double g, const ImpactOptions& opt) {
   while (k < n && r.accel_mps2[k] - mean <= band) ++k;
   if (k >= n)
     throw InputError(r.source_file, r.where(run_start), "", "no impact found: the free fall starting here never ends");
+  // 4. The plateau level again over the whole free fall up to the impact
+  //    (timefit holds its model there): ~60 samples instead of ~17 average
+  //    the engine lines and noise down.
+  if (k > sa + 2 + 2 && k - 2 > sb) {
+    mean = 0.0;
+    var = 0.0;
+    for (std::size_t j = sa; j < k - 2; ++j) mean += r.accel_mps2[j];
+    mean /= double(k - 2 - sa);
+    for (std::size_t j = sa; j < k - 2; ++j) var += (r.accel_mps2[j] - mean) * (r.accel_mps2[j] - mean);
+    var /= double(k - 3 - sa);
+  } else {
+    var = sd * sd;
+  }
   Impact imp;
   imp.index = k;
   imp.fall_start = run_start;
   imp.fall_level_mps2 = mean;
-  imp.fall_noise_mps2 = sd;
+  imp.fall_noise_mps2 = std::sqrt(var);
   return imp;
 }
 

@@ -60,3 +60,10 @@ set_tests_properties(ident_cli_json_batch PROPERTIES LABELS ident)
 add_test(NAME ident_scipy_crosscheck COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.py)
 set_tests_properties(ident_scipy_crosscheck PROPERTIES LABELS ident SKIP_RETURN_CODE 77
                      ENVIRONMENT "PFW_IDENT_TOOL=$<TARGET_FILE:pfw_ident_tool>")
+
+# False-fail rate of the certified tolerances over 10 noise seeds (~2 min).
+add_executable(pfw_ident_sweep sweep_certified.cpp)
+target_include_directories(pfw_ident_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pfw_ident_sweep PRIVATE pfw_ident)
+add_test(NAME ident_certified_seed_sweep COMMAND pfw_ident_sweep 10)
+set_tests_properties(ident_certified_seed_sweep PROPERTIES LABELS "ident;long")
