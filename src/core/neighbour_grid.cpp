@@ -49,53 +49,66 @@ std::vector<std::size_t> NeighbourGrid::spatial_order() const {
 void NeighbourGrid::build_pairs(const double* x, const double* y, const double* z,
                                 const double* radius, std::size_t n, double skin_m,
                                 PairList& out) const {
+  // Half stencil: each particle looks at its own cell (partners after it in
+  // the cell's list) and the 13 neighbour cells that come after its cell in
+  // grid order, so every pair is met once. Pairs are then put in canonical
+  // (lo, hi) order by a counting sort on lo and a sort of each short run.
   constexpr std::size_t kBlock = 1024;  // fixed: the result must not depend on threads
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
-  std::vector<std::vector<std::uint32_t>> bj(nblocks);
-  std::vector<std::vector<std::uint32_t>> bcount(nblocks);
+  std::vector<std::vector<std::uint64_t>> found(nblocks);  // (lo << 32) | hi
+  static constexpr int kHalf[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
+                                       {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
+                                       {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1)
   for (std::size_t b = 0; b < nblocks; ++b) {
-    const std::size_t i0 = b * kBlock, i1 = std::min(n, i0 + kBlock);
-    std::vector<std::uint32_t>& js = bj[b];
-    std::vector<std::uint32_t>& counts = bcount[b];
-    js.reserve((i1 - i0) * 8);
-    counts.reserve(i1 - i0);
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::size_t before = js.size();
+    std::vector<std::uint64_t>& f = found[b];
+    f.reserve(kBlock * 8);
+    const std::size_t k0 = b * kBlock, k1 = std::min(n, k0 + kBlock);
+    // Walk particles in cell order (cell_items_), so that a block's
+    // particles share cells and their neighbours stay in cache.
+    for (std::size_t kk = k0; kk < k1; ++kk) {
+      const std::uint32_t i = cell_items_[kk];
       const long cell = static_cast<long>(cell_of_[i]);
       const long cz = cell % dims_[2], cy = (cell / dims_[2]) % dims_[1], cx = cell / (dims_[2] * dims_[1]);
-      for (long ix = std::max<long>(0, cx - 1); ix <= std::min(dims_[0] - 1, cx + 1); ++ix)
-        for (long iy = std::max<long>(0, cy - 1); iy <= std::min(dims_[1] - 1, cy + 1); ++iy)
-          for (long iz = std::max<long>(0, cz - 1); iz <= std::min(dims_[2] - 1, cz + 1); ++iz) {
-            const std::size_t c = static_cast<std::size_t>((ix * dims_[1] + iy) * dims_[2] + iz);
-            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-              const std::uint32_t j = cell_items_[k];
-              if (j <= i) continue;
-              const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-              const double reach = radius[i] + radius[j] + skin_m;
-              if (dx * dx + dy * dy + dz * dz < reach * reach) js.push_back(j);
-            }
-          }
-      std::sort(js.begin() + static_cast<long>(before), js.end());
-      counts.push_back(static_cast<std::uint32_t>(js.size() - before));
+      const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i] + skin_m;
+      auto test = [&](std::uint32_t j) {
+        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+        const double reach = ri + radius[j];
+        if (dx * dx + dy * dy + dz * dz < reach * reach) {
+          const std::uint32_t lo = std::min(i, j), hi = std::max(i, j);
+          f.push_back((static_cast<std::uint64_t>(lo) << 32) | hi);
+        }
+      };
+      for (std::uint32_t k = static_cast<std::uint32_t>(kk) + 1; k < cell_start_[static_cast<std::size_t>(cell) + 1]; ++k)
+        test(cell_items_[k]);
+      for (const auto& o : kHalf) {
+        const long ix = cx + o[0], iy = cy + o[1], iz = cz + o[2];
+        if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) continue;
+        const std::size_t c = static_cast<std::size_t>((ix * dims_[1] + iy) * dims_[2] + iz);
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) test(cell_items_[k]);
+      }
     }
   }
+  // Counting sort by lo, then sort each lo's partners.
+  out.first.assign(n + 1, 0);
   std::size_t total = 0;
-  for (const auto& v : bj) total += v.size();
+  for (const auto& f : found) {
+    total += f.size();
+    for (std::uint64_t key : f) ++out.first[(key >> 32) + 1];
+  }
+  for (std::size_t p = 0; p < n; ++p) out.first[p + 1] += out.first[p];
   out.i.resize(total);
   out.j.resize(total);
-  out.first.assign(n + 1, 0);
-  std::size_t k = 0;
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    std::size_t pos = 0;
-    for (std::size_t q = 0; q < bcount[b].size(); ++q) {
-      const std::size_t i = b * kBlock + q;
-      for (std::uint32_t c = 0; c < bcount[b][q]; ++c, ++k, ++pos) {
-        out.i[k] = static_cast<std::uint32_t>(i);
-        out.j[k] = bj[b][pos];
-      }
-      out.first[i + 1] = static_cast<std::uint32_t>(k);
+  std::vector<std::uint32_t> fill(out.first.begin(), out.first.end() - 1);
+  for (const auto& f : found)
+    for (std::uint64_t key : f) {
+      const auto lo = static_cast<std::uint32_t>(key >> 32);
+      out.j[fill[lo]++] = static_cast<std::uint32_t>(key & 0xffffffffu);
     }
+#pragma omp parallel for schedule(static) if (n >= 4096)
+  for (std::size_t p = 0; p < n; ++p) {
+    std::sort(out.j.begin() + out.first[p], out.j.begin() + out.first[p + 1]);
+    for (std::uint32_t k = out.first[p]; k < out.first[p + 1]; ++k) out.i[k] = static_cast<std::uint32_t>(p);
   }
 }
 

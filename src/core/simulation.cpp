@@ -18,6 +18,15 @@ constexpr std::size_t kParticleBlock = 1024;  // block order are thread-count in
 constexpr std::size_t kParallelMin = 2048;
 
 std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
+
+bool same_motion(const RigidRotation& a, const RigidRotation& b) {
+  if (a.omega_radps != b.omega_radps) return false;
+  if (a.omega_radps == 0.0) return true;
+  // Same axis line: parallel directions and b's point on a's axis.
+  const k::Vec3 rel = b.axis_point_m - a.axis_point_m;
+  return k::norm(k::cross(a.axis, b.axis)) < 1e-12 && k::dot(a.axis, b.axis) > 0.0 &&
+         k::norm(k::cross(rel, a.axis)) < 1e-12;
+}
 }  // namespace
 
 Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTable materials,
@@ -25,6 +34,13 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
     : parts_(std::move(particles)), walls_(std::move(walls)), mats_(std::move(materials)), p_(params) {
   if (p_.step_s <= 0.0) throw std::invalid_argument("Simulation: time step must be positive");
   for (const Wall& w : walls_) any_mesh_ |= (w.kind == WallKind::mesh);
+  frames_.push_back(RigidRotation{});  // the lab frame first
+  for (const Wall& w : walls_) {
+    if (w.motion.omega_radps == 0.0) continue;
+    bool known = false;
+    for (const RigidRotation& f : frames_) known |= same_motion(f, w.motion);
+    if (!known && frames_.size() < 4) frames_.push_back(w.motion);
+  }
   for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
   wall_slots_.assign(parts_.size() * kWallSlots, WallSlot{});
   last_loads_.assign(walls_.size(), WallLoad{});
@@ -69,24 +85,58 @@ void Simulation::kick_drift() {
   }
 }
 
+// The neighbour list stays valid while no pair that was out of reach at the
+// build can have come into contact. A pair's distance is unchanged by any
+// rigid motion of the whole bed, so displacements are measured relative to a
+// reference rigid rotation: if every particle is within skin/2 of where that
+// rotation would have carried it, every distance changed by less than the
+// skin. The references tried are the lab frame and the rotation of each
+// moving wall; a centrifuged charge riding with its drum then keeps its list
+// for many revolutions' worth of steps instead of rebuilding every few steps
+// (which the lab-frame test, the one LAMMPS and LIGGGHTS use, would demand).
+// Mesh candidates are relative to the mesh: a reference other than the lab
+// or the mesh's own motion is not used when meshes are present.
 bool Simulation::needs_rebuild() const {
   const std::size_t n = parts_.size();
-  double max2 = 0.0;  // max is order-independent: safe to reduce across threads
-#pragma omp parallel for schedule(static) reduction(max : max2) if (n >= kParallelMin)
+  constexpr int kMaxFrames = 4;
+  const int nf = std::min<int>(kMaxFrames, static_cast<int>(frames_.size()));
+  double rot[kMaxFrames][9];
+  k::Vec3 origin[kMaxFrames];
+  const double dt_build = time_s_ - build_time_s_;
+  for (int f = 0; f < nf; ++f) {
+    const RigidRotation& fr = frames_[static_cast<std::size_t>(f)];
+    origin[f] = fr.axis_point_m;
+    const k::Vec3 ex = fr.rotate_vector({1, 0, 0}, dt_build), ey = fr.rotate_vector({0, 1, 0}, dt_build),
+                  ez = fr.rotate_vector({0, 0, 1}, dt_build);
+    const double m[9] = {ex.x, ey.x, ez.x, ex.y, ey.y, ez.y, ex.z, ey.z, ez.z};
+    std::copy(m, m + 9, rot[f]);
+  }
+  double max2[kMaxFrames] = {0, 0, 0, 0};  // max is order-independent: safe across threads
+#pragma omp parallel for schedule(static) reduction(max : max2[:kMaxFrames]) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = parts_.x_m[i] - xref_[i], dy = parts_.y_m[i] - yref_[i], dz = parts_.z_m[i] - zref_[i];
-    max2 = std::max(max2, dx * dx + dy * dy + dz * dz);
+    for (int f = 0; f < nf; ++f) {
+      const double* R = rot[f];
+      const double rx = xref_[i] - origin[f].x, ry = yref_[i] - origin[f].y, rz = zref_[i] - origin[f].z;
+      const double dx = parts_.x_m[i] - (origin[f].x + R[0] * rx + R[1] * ry + R[2] * rz);
+      const double dy = parts_.y_m[i] - (origin[f].y + R[3] * rx + R[4] * ry + R[5] * rz);
+      const double dz = parts_.z_m[i] - (origin[f].z + R[6] * rx + R[7] * ry + R[8] * rz);
+      max2[f] = std::max(max2[f], dx * dx + dy * dy + dz * dz);
+    }
   }
-  const double dmax = std::sqrt(max2);
-  // A pair can close by at most twice the largest displacement.
-  if (2.0 * dmax > p_.skin_m) return true;
-  if (any_mesh_) {
-    double wmax = 0.0;
-    for (const Wall& w : walls_)
-      if (w.kind == WallKind::mesh) wmax = std::max(wmax, w.max_displacement_m(build_time_s_, time_s_));
-    if (dmax + wmax > p_.skin_m) return true;
+  for (int f = 0; f < nf; ++f) {
+    const double dmax = std::sqrt(max2[f]);
+    if (2.0 * dmax > p_.skin_m) continue;  // a pair can close by twice the largest displacement
+    bool mesh_ok = true;
+    for (const Wall& w : walls_) {
+      if (w.kind != WallKind::mesh) continue;
+      // Mesh displacement relative to the reference frame.
+      const double rel = f == 0 ? w.max_displacement_m(build_time_s_, time_s_)
+                                : (same_motion(w.motion, frames_[static_cast<std::size_t>(f)]) ? 0.0 : 1e300);
+      if (dmax + rel > p_.skin_m) { mesh_ok = false; break; }
+    }
+    if (mesh_ok) return false;
   }
-  return false;
+  return true;
 }
 
 void Simulation::rebuild() {
@@ -195,11 +245,7 @@ void Simulation::pair_forces() {
       const k::ContactOut o = k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], dt);
       const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
       pair_force_[kk] = PairForce{o.force_n, -li * nxf + o.rolling_torque_nm, -lj * nxf - o.rolling_torque_nm};
-      s.elastic_n += o.elastic_normal_j; s.elastic_t += o.elastic_tangential_j; s.elastic_r += o.elastic_rolling_j;
-      s.diss_n += o.dissipated_normal_j; s.diss_t += o.dissipated_tangential_damping_j;
-      s.diss_f += o.dissipated_friction_j; s.diss_r += o.dissipated_rolling_j;
-      s.work_stiffness += o.stiffness_work_j;
-      ++s.contacts;
+      s.add(o);
     }
     pair_block_sums_[b] = s;
   }
@@ -220,7 +266,7 @@ void Simulation::particle_pass(bool kick) {
     WallLoad* loads = part_block_loads_.data() + b * nw;
     const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
     for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
-      const double m = q.mass_kg[i], r = q.radius_m[i];
+      const double m = q.mass_kg[i];
       k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
       // Pairs: as i, then as j, each in ascending pair order.
       for (std::uint32_t kk = pairs_.first[i]; kk < pairs_.first[i + 1]; ++kk) {
@@ -232,45 +278,7 @@ void Simulation::particle_pass(bool kick) {
         f -= pf.force_on_i_n;
         t += pf.torque_on_j_nm;
       }
-      // Walls.
-      if (nw > 0) {
-        const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
-        const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
-        const k::Vec3 w{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
-        WallHit hits[kWallSlots];
-        const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits, kWallSlots);
-        WallSlot* slots = wall_slots_.data() + i * kWallSlots;
-        WallSlot next[kWallSlots];
-        for (int h = 0; h < nh; ++h) {
-          const WallHit& hit = hits[h];
-          next[h].wall = hit.wall;
-          next[h].element = hit.element;
-          for (int o = 0; o < kWallSlots; ++o)
-            if (slots[o].wall == hit.wall && slots[o].element == hit.element) { next[h].history = slots[o].history; break; }
-          const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
-          const double lever = r - 0.5 * hit.geom.overlap_m;
-          const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
-          const k::Vec3 v_wall = wall.motion.velocity_at(cpt);
-          const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
-          const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
-          const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
-                                                      next[h].history, dt);
-          f += o.force_n;
-          t += -lever * k::cross(hit.geom.normal, o.force_tangential_n) + o.rolling_torque_nm;
-          WallLoad& L = loads[hit.wall];
-          const k::Vec3 rel = cpt - wall.motion.axis_point_m;
-          const k::Vec3 tw = k::cross(rel, -o.force_n) - o.rolling_torque_nm;
-          L.force_n[0] -= o.force_n.x; L.force_n[1] -= o.force_n.y; L.force_n[2] -= o.force_n.z;
-          L.torque_nm[0] += tw.x; L.torque_nm[1] += tw.y; L.torque_nm[2] += tw.z;
-          s.elastic_n += o.elastic_normal_j; s.elastic_t += o.elastic_tangential_j; s.elastic_r += o.elastic_rolling_j;
-          s.diss_n += o.dissipated_normal_j; s.diss_t += o.dissipated_tangential_damping_j;
-          s.diss_f += o.dissipated_friction_j; s.diss_r += o.dissipated_rolling_j;
-          s.work_stiffness += o.stiffness_work_j;
-          s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
-          ++s.contacts;
-        }
-        for (int h = 0; h < kWallSlots; ++h) slots[h] = h < nh ? next[h] : WallSlot{};
-      }
+      if (nw > 0) wall_forces(i, f, t, s, loads);
       q.fx_n[i] = f.x; q.fy_n[i] = f.y; q.fz_n[i] = f.z;
       q.tx_nm[i] = t.x; q.ty_nm[i] = t.y; q.tz_nm[i] = t.z;
       if (kick) {
@@ -285,6 +293,50 @@ void Simulation::particle_pass(bool kick) {
     }
     part_block_sums_[b] = s;
   }
+}
+
+// Contacts of particle i with the walls: adds their force and torque to f
+// and t, their energies to s and their loads (on the walls) to loads.
+void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads) {
+  const Particles& q = parts_;
+  const double m = q.mass_kg[i], r = q.radius_m[i], dt = p_.step_s;
+  const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
+  const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
+  const k::Vec3 w{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
+  WallHit hits[kWallSlots];
+  const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits, kWallSlots);
+  WallSlot* slots = wall_slots_.data() + i * kWallSlots;
+  if (nh == 0) {  // most particles: no wall contact, and none to forget
+    if (slots[0].wall >= 0)
+      for (int h = 0; h < kWallSlots; ++h) slots[h] = WallSlot{};
+    return;
+  }
+  WallSlot next[kWallSlots];
+  for (int h = 0; h < nh; ++h) {
+    const WallHit& hit = hits[h];
+    next[h].wall = hit.wall;
+    next[h].element = hit.element;
+    for (int o = 0; o < kWallSlots; ++o)
+      if (slots[o].wall == hit.wall && slots[o].element == hit.element) { next[h].history = slots[o].history; break; }
+    const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
+    const double lever = r - 0.5 * hit.geom.overlap_m;
+    const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
+    const k::Vec3 v_wall = wall.motion.velocity_at(cpt);
+    const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
+    const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
+    const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
+                                                next[h].history, dt);
+    f += o.force_n;
+    t += -lever * k::cross(hit.geom.normal, o.force_tangential_n) + o.rolling_torque_nm;
+    WallLoad& L = loads[hit.wall];
+    const k::Vec3 rel = cpt - wall.motion.axis_point_m;
+    const k::Vec3 tw = k::cross(rel, -o.force_n) - o.rolling_torque_nm;
+    L.force_n[0] -= o.force_n.x; L.force_n[1] -= o.force_n.y; L.force_n[2] -= o.force_n.z;
+    L.torque_nm[0] += tw.x; L.torque_nm[1] += tw.y; L.torque_nm[2] += tw.z;
+    s.add(o);
+    s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
+  }
+  for (int h = 0; h < kWallSlots; ++h) slots[h] = h < nh ? next[h] : WallSlot{};
 }
 
 void Simulation::reduce() {

@@ -68,6 +68,13 @@ private:
     double elastic_n = 0, elastic_t = 0, elastic_r = 0;
     double diss_n = 0, diss_t = 0, diss_f = 0, diss_r = 0, work_walls = 0, work_stiffness = 0;
     std::int64_t contacts = 0;
+    void add(const k::ContactOut& o) {  // one contact's energies
+      elastic_n += o.elastic_normal_j; elastic_t += o.elastic_tangential_j; elastic_r += o.elastic_rolling_j;
+      diss_n += o.dissipated_normal_j; diss_t += o.dissipated_tangential_damping_j;
+      diss_f += o.dissipated_friction_j; diss_r += o.dissipated_rolling_j;
+      work_stiffness += o.stiffness_work_j;
+      ++contacts;
+    }
   };
 
   void kick_drift();
@@ -75,6 +82,7 @@ private:
   void rebuild();
   void pair_forces();
   void particle_pass(bool kick);
+  void wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads);
   void reduce();
 
   Particles parts_;
@@ -94,6 +102,7 @@ private:
   MeshCandidates mesh_cand_;
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
   double build_time_s_ = 0;
+  std::vector<RigidRotation> frames_;           // reference motions for the rebuild test
   std::int64_t builds_ = 0;
   bool any_mesh_ = false;
   double rmax_m_ = 0;

@@ -8,3 +8,13 @@
 #define PFW_HD
 #endif
 #endif
+
+// Forces inlining of the per-contact law into the force loops (GCC and
+// clang otherwise keep one out-of-line copy for its two call sites).
+#ifndef PFW_INLINE
+#if defined(__GNUC__)
+#define PFW_INLINE inline __attribute__((always_inline))
+#else
+#define PFW_INLINE inline
+#endif
+#endif

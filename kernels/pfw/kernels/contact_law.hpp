@@ -22,9 +22,11 @@ struct ContactCoeffs {
   double e_eff_pa;     // E*
   double g_eff_pa;     // G*
   double beta_n;       // damping parameter (<= 0), normal
-  double beta_t;       // damping parameter (<= 0), tangential
   double mu;           // sliding friction
   double mu_r;         // rolling friction (0: no rolling resistance)
+  // gamma_t / gamma_n = (beta_t / beta_n) sqrt(S_t / S_n) = factor sqrt(4 G*/E*),
+  // a constant of the material pair (materials.cpp): saves a sqrt per contact.
+  double tangential_damping_ratio;
 };
 
 // History carried by a contact from step to step.
@@ -47,7 +49,7 @@ struct ContactOut {
 
 // g: geometry (overlap > 0); v_rel: velocity of i relative to j at the
 // contact point; w_rel: angular velocity of i minus that of j.
-PFW_HD inline ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, Vec3 w_rel,
+PFW_HD PFW_INLINE ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, Vec3 w_rel,
                                           const ContactCoeffs& c, ContactHistory& h,
                                           double dt_s) {
   ContactOut o;
@@ -56,15 +58,16 @@ PFW_HD inline ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, Vec3
   const double vn = dot(v_rel, n);
   const Vec3 v_t = v_rel - vn * n;
 
-  const double s_n = hertz_stiffness_n_per_m(d, c.r_eff_m, c.e_eff_pa);
+  const double a = hertz_contact_radius_m(d, c.r_eff_m);
+  const double s_n = hertz_stiffness_from_radius_n_per_m(a, c.e_eff_pa);
   const double gamma_n = damping_coefficient_ns_per_m(c.beta_n, s_n, c.m_eff_kg);
-  const double f_el = hertz_force_n(d, c.r_eff_m, c.e_eff_pa);
+  const double f_el = hertz_force_from_radius_n(a, d, c.e_eff_pa);
   const double f_n = f_el - gamma_n * vn;  // signed: > 0 pushes i away from j
-  o.elastic_normal_j = hertz_energy_j(d, c.r_eff_m, c.e_eff_pa);
+  o.elastic_normal_j = hertz_energy_from_radius_j(a, d, c.e_eff_pa);
   o.dissipated_normal_j = gamma_n * vn * vn * dt_s;
 
-  const double s_t = mindlin_stiffness_n_per_m(d, c.r_eff_m, c.g_eff_pa);
-  const double gamma_t = damping_coefficient_ns_per_m(c.beta_t, s_t, c.m_eff_kg);
+  const double s_t = mindlin_stiffness_from_radius_n_per_m(a, c.g_eff_pa);
+  const double gamma_t = c.tangential_damping_ratio * gamma_n;
   const double f_cap = f_n > 0.0 ? f_n : 0.0;  // Coulomb cap from the compressive force
   const TangentialOut t = mindlin_tangential(h.tangential_m, h.tangential_stiffness_n_per_m, n, v_t, dt_s, s_t, gamma_t, c.mu, f_cap);
   o.force_tangential_n = t.force_n;

@@ -17,6 +17,10 @@ namespace pfw::k {
 PFW_HD inline double mindlin_stiffness_n_per_m(double overlap_m, double r_eff_m, double g_eff_pa) {
   return 8.0 * g_eff_pa * std::sqrt(r_eff_m * overlap_m);
 }
+// The same from the contact radius a = sqrt(R* delta).
+PFW_HD inline double mindlin_stiffness_from_radius_n_per_m(double a_m, double g_eff_pa) {
+  return 8.0 * g_eff_pa * a_m;
+}
 
 // Projects a history vector onto the plane normal to n and restores its length.
 PFW_HD inline Vec3 rotate_into_tangent_plane(Vec3 h, Vec3 n) {
