@@ -8,10 +8,11 @@
 
 namespace pfw::io::test {
 
-// A clean folder under the test's working directory, named for the running test.
+// A clean folder under the system's temporary directory, named for the
+// running test (never in the source tree, wherever the binary is run from).
 inline std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto dir = std::filesystem::current_path() / "io_scratch" /
+  auto dir = std::filesystem::temp_directory_path() / "pfw_io_tests" /
              (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
