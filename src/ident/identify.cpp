@@ -1,6 +1,8 @@
 #include "ident/identify.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <stdexcept>
 
 #include "common/input_error.hpp"
@@ -8,6 +10,15 @@
 #include "ident/hilbert.hpp"
 
 namespace pfw::ident {
+namespace {
+// Numbers in messages as the user would write them (%g, not to_string's 6 decimals).
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
+
 
 const char* method_name(Method m) { return m == Method::timefit ? "timefit" : "pia"; }
 
@@ -19,12 +30,12 @@ std::optional<Method> parse_method(const std::string& s) {
 
 void IdentOptions::validate() const {
   if (!(window_s > 0.0) || !std::isfinite(window_s))
-    throw InputError("", "--window", std::to_string(window_s), "must be a positive number of seconds");
+    throw InputError("", "--window", num(window_s), "must be a positive number of seconds");
   if (filter_order < 1 || filter_order > 20)
     throw InputError("", "filter_order", std::to_string(filter_order), "must be 1..20");
   if (!(cutoff_hz > 0.0)) throw InputError("", "cutoff_hz", std::to_string(cutoff_hz), "must be positive");
   if (mass_kg && !(*mass_kg > 0.0 && std::isfinite(*mass_kg)))
-    throw InputError("", "--mass", std::to_string(*mass_kg), "must be a positive mass in kg");
+    throw InputError("", "--mass", num(*mass_kg), "must be a positive mass in kg");
 }
 
 IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* trace) {
@@ -47,8 +58,8 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
                      "must be positive (its sign is that of the free-fall reading, -g)");
   res.fs_hz = rec.fs_hz();
   if (!(opt.cutoff_hz < 0.5 * res.fs_hz))
-    throw InputError(rec.source_file, "cutoff_hz", std::to_string(opt.cutoff_hz),
-                     "must lie below half the sampling rate " + std::to_string(0.5 * res.fs_hz) + " Hz");
+    throw InputError(rec.source_file, "cutoff_hz", num(opt.cutoff_hz),
+                     "must lie below half the sampling rate " + num(0.5 * res.fs_hz) + " Hz");
   // Step 1: zero-phase Butterworth over the whole record (filtering the whole
   // record, not just the window, keeps the filter's edge effects away from
   // the impact and the window's start).
@@ -58,11 +69,11 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
   res.window_n = std::size_t(std::lround(opt.window_s * res.fs_hz));
   res.window_s = double(res.window_n) / res.fs_hz;
   if (res.window_n < 16)
-    throw InputError(rec.source_file, "--window", std::to_string(opt.window_s),
-                     "window shorter than 16 samples at " + std::to_string(res.fs_hz) + " Hz");
+    throw InputError(rec.source_file, "--window", num(opt.window_s),
+                     "window shorter than 16 samples at " + num(res.fs_hz) + " Hz");
   if (res.impact.index + res.window_n > rec.size())
     throw InputError(rec.source_file, rec.where(rec.size() - 1), "",
-                     "too few samples for the window: " + std::to_string(opt.window_s) + " s after the impact at " +
+                     "too few samples for the window: " + num(opt.window_s) + " s after the impact at " +
                          rec.where(res.impact.index) + " needs " + std::to_string(res.window_n) + " samples, the record has " +
                          std::to_string(rec.size() - res.impact.index));
   res.impact_time_s = rec.time_s[res.impact.index];

@@ -2,10 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "common/input_error.hpp"
 
 namespace pfw::ident {
+namespace {
+// Numbers in messages as the user would write them (%g, not to_string's 6 decimals).
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
+
 
 std::vector<double> running_median(const std::vector<double>& x, std::size_t width) {
   const std::size_t n = x.size(), h = width / 2;
@@ -43,8 +54,8 @@ Impact detect_impact(const Record& r, double g, const ImpactOptions& opt) {
   }
   if (!found)
     throw InputError(r.source_file, r.where(n - 1), "",
-                     "no impact found: no free fall (acceleration below -" + std::to_string(opt.fall_fraction) +
-                         " g for " + std::to_string(opt.min_fall_s) + " s) in the record");
+                     "no impact found: no free fall (acceleration below -" + num(opt.fall_fraction) +
+                         " g for " + num(opt.min_fall_s) + " s) in the record");
   // 2. Plateau statistics on the raw samples at the start of the run (a
   //    median half-width in, so the release step is out), over the rest of
   //    the min_fall_s the run is known to last.
