@@ -1,4 +1,5 @@
 // pfwheel identify RECORD... [--mass KG] [--method pia|timefit] [--window S] [--json]
+// RECORD: a CSV file, or FILE.h5:/GROUP for a record pfwheel wrote to HDF5.
 // Runs the identification stage (src/ident/identify.hpp) on drop records and
 // prints the LSDOF parameters per record and, for several records, the batch
 // statistics. Every record is read and identified before anything is printed,
@@ -14,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
 #include "ident/identify.hpp"
+#include "io/record_h5.hpp"
 
 namespace pfw::cli {
 namespace {
@@ -117,6 +119,18 @@ void print_table(const std::vector<ident::IdentResult>& res, const std::optional
   }
 }
 
+// A CSV file, or FILE.h5:/GROUP for a record in an HDF5 group (src/io/record_h5.hpp).
+ident::Record read_any(const std::string& spec) {
+  for (const char* ext : {".h5:", ".hdf5:"}) {
+    const auto pos = spec.rfind(ext);
+    if (pos != std::string::npos) {
+      const auto colon = pos + std::char_traits<char>::length(ext) - 1;
+      return io::read_record_h5(spec.substr(0, colon), spec.substr(colon + 1));
+    }
+  }
+  return ident::read_record_csv(spec);
+}
+
 }  // namespace
 
 void register_identify(CLI::App& app, int& exit_code) {
@@ -131,7 +145,9 @@ void register_identify(CLI::App& app, int& exit_code) {
     bool json = false;
   };
   auto args = std::make_shared<Args>();
-  sub->add_option("RECORD", args->records, "record files (CSV, docs/identification.md)")->required();
+  sub->add_option("RECORD", args->records,
+                  "record files: CSV (docs/identification.md), or FILE.h5:/GROUP for an HDF5 record group")
+      ->required();
   sub->add_option("--mass", args->mass_kg, "wheel mass in kg (overrides the records' mass_kg)");
   sub->add_option("--method", args->method, "estimator reported: pia (the thesis's, default) or timefit")
       ->check(CLI::IsMember({"pia", "timefit"}));
@@ -146,7 +162,7 @@ void register_identify(CLI::App& app, int& exit_code) {
     std::vector<ident::Record> recs;
     std::vector<ident::IdentResult> res;
     for (const auto& path : args->records) {
-      recs.push_back(ident::read_record_csv(path));
+      recs.push_back(read_any(path));
       res.push_back(ident::identify(recs.back(), opt));
     }
     std::optional<ident::BatchStats> batch;

@@ -50,8 +50,10 @@ herr_t collect_attr(hid_t loc, const char* name, const H5A_info_t*, void* data) 
   Handle a{H5Aopen(loc, name, H5P_DEFAULT), H5Aclose};
   Handle t{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(t.id) != H5T_STRING) return 0;  // not metadata of ours
+  if (H5Tis_variable_str(t.id) <= 0) return 0;  // fixed-length strings: not written by us
   Handle mt{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(mt.id, H5T_VARIABLE);
+  H5Tset_cset(mt.id, H5Tget_cset(t.id));  // h5py writes UTF-8; a cset mismatch fails the read
   char* s = nullptr;
   if (H5Aread(a.id, mt.id, &s) < 0) return -1;
   (*md)[name] = s ? s : "";
@@ -80,6 +82,7 @@ void write_record_h5(const std::string& path, const std::string& group, const id
   if (r.wheel_angle_rad) write_dataset(g.id, "wheel_angle_rad", *r.wheel_angle_rad);
   Handle st{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(st.id, H5T_VARIABLE);
+  H5Tset_cset(st.id, H5T_CSET_UTF8);  // as h5py writes str attributes
   Handle scalar{H5Screate(H5S_SCALAR), H5Sclose};
   for (const auto& [k, v] : r.metadata) {
     Handle a{H5Acreate2(g.id, k.c_str(), st.id, scalar.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
@@ -103,7 +106,8 @@ ident::Record read_record_h5(const std::string& path, const std::string& group) 
   std::vector<double> ang;
   if (read_dataset(g.id, "wheel_angle_rad", ang, path, group)) r.wheel_angle_rad = std::move(ang);
   hsize_t idx = 0;
-  H5Aiterate2(g.id, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &r.metadata);
+  if (H5Aiterate2(g.id, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &r.metadata) < 0)
+    throw InputError(path, group, "", "cannot read the metadata attributes as strings");
   for (const char* key : ident::kKnownMetaKeys) {
     const auto it = r.metadata.find(key);
     if (it != r.metadata.end() && !r.meta_number(key))

@@ -22,6 +22,8 @@ for method in ("pia", "timefit"):
         assert r["window_s"] == 2.0
         assert abs(r["zeta"] - 0.1) < 0.015, r["zeta"]
         assert "pia" in r and "timefit" in r
+        for key in ("zeta", "fd_hz", "fn_hz", "alpha_per_s", "k_N_per_m", "c_Ns_per_m"):
+            assert r[key] == r[method][key], (key, method)  # top level = the chosen estimator
         assert r["timefit"]["zeta_sigma"] > 0
     b = doc["batch"]
     assert b["n"] == 3 and b["method"] == method
@@ -33,6 +35,28 @@ out = subprocess.run([pfwheel, "identify", "--json", "--mass", "10", files[0]], 
                      text=True).stdout
 doc = json.loads(out)
 assert "batch" not in doc and doc["records"][0]["mass_kg"] == 10.0
+# The same record as an HDF5 group (written by h5py: the layout of
+# src/io/record_h5.hpp) gives the same result as the CSV.
+try:
+    import h5py
+    import numpy as np
+    sys.path.insert(0, __file__.rsplit("/tests/", 1)[0] + "/postproc")
+    from pfw_record import read_record
+    rec = read_record(files[0])
+    h5 = f"{outdir}/batch_1.h5"
+    with h5py.File(h5, "w") as f:
+        g = f.create_group("drops/run_1")
+        g["time_s"] = rec["time_s"]
+        g["accel_mps2"] = rec["accel_mps2"]
+        for k, v in rec["metadata"].items():
+            g.attrs[k] = v  # h5py writes str as a variable-length string
+    a = json.loads(subprocess.run([pfwheel, "identify", "--json", files[0]], check=True, capture_output=True,
+                                  text=True).stdout)["records"][0]
+    b = json.loads(subprocess.run([pfwheel, "identify", "--json", h5 + ":/drops/run_1"], check=True,
+                                  capture_output=True, text=True).stdout)["records"][0]
+    assert a["zeta"] == b["zeta"] and a["k_N_per_m"] == b["k_N_per_m"], (a["zeta"], b["zeta"])
+except ImportError:
+    print("h5py not installed: HDF5 check skipped")
 # The table form runs too.
 subprocess.run([pfwheel, "identify", *files], check=True, capture_output=True)
 print("ok")

@@ -6,6 +6,9 @@
 
 #include "common/input_error.hpp"
 #include "ident/hilbert.hpp"
+#include "ident/identify.hpp"
+#include "ident/lsdof.hpp"
+#include "ident/pia.hpp"
 #include "ident/impact.hpp"
 #include "ident/lm_fit.hpp"
 #include "ident/models.hpp"
@@ -113,4 +116,52 @@ TEST(Impact, NoFreeFallIsRefusedWithLine) {
     EXPECT_NE(std::string(e.what()).find("no impact found"), std::string::npos) << e.what();
     EXPECT_EQ(e.where(), "line " + std::to_string(rec.size() + 1));
   }
+}
+
+TEST(PiaSteps, EnvelopeFitOfCleanDecay) {
+  // A pure exponential envelope with a rising onset, as the Hilbert envelope
+  // of a transient has: the fit starts at the maximum and stops at 5 %.
+  std::vector<double> env(1000);
+  for (std::size_t i = 0; i < env.size(); ++i) {
+    const double t = double(i) / 500.0;
+    env[i] = 10.0 * std::exp(-4.0 * t) * (i < 20 ? 0.6 + 0.02 * double(i) : 1.0);
+  }
+  const auto ef = fit_envelope(env, 1.0 / 500.0);
+  EXPECT_EQ(ef.first, 20u);                                      // the maximum
+  // first sample under 5 % of the maximum (at t = 0.04 s): t = 0.04 + ln(20) / 4
+  EXPECT_EQ(ef.last, std::size_t(std::ceil(500.0 * (0.04 + std::log(20.0) / 4.0))));
+  EXPECT_NEAR(ef.alpha_per_s, 4.0, 1e-9);
+  EXPECT_NEAR(ef.amplitude, 10.0, 1e-8);
+}
+
+TEST(PiaSteps, LsdofRelations) {
+  const double m = 34.55;
+  const auto p = lsdof_from_fn_zeta(5.0, 0.3, m);
+  const double wn = 2 * std::numbers::pi * 5.0;
+  EXPECT_NEAR(p.fd_hz, 5.0 * std::sqrt(1 - 0.09), 1e-12);
+  EXPECT_NEAR(p.alpha_per_s, 0.3 * wn, 1e-12);
+  EXPECT_NEAR(p.k_N_per_m, m * wn * wn, 1e-9);
+  EXPECT_NEAR(p.c_Ns_per_m, 2 * 0.3 * std::sqrt(p.k_N_per_m * m), 1e-9);
+  // The PIA's direction inverts it exactly.
+  const auto q = lsdof_from_fd_alpha(p.fd_hz, p.alpha_per_s, m);
+  EXPECT_NEAR(q.zeta, 0.3, 1e-14);
+  EXPECT_NEAR(q.fn_hz, 5.0, 1e-12);
+  EXPECT_NEAR(q.k_N_per_m, p.k_N_per_m, 1e-8);
+  EXPECT_NEAR(q.c_Ns_per_m, p.c_Ns_per_m, 1e-9);
+}
+
+TEST(PiaSteps, TimefitIsExactOnNoiseFreeRecord) {
+  test::DropSpec s;
+  s.fn_hz = 7.0;
+  s.zeta = 0.6;
+  s.noise_sd_mps2 = 0.0;
+  s.line35_mps2 = 0.0;
+  s.line70_mps2 = 0.0;
+  const auto r = identify(test::make_drop(s), IdentOptions{});
+  // With the right impact sample the filtered model equals the filtered record.
+  EXPECT_NEAR(r.timefit.params.fn_hz, 7.0, 1e-6);
+  EXPECT_NEAR(r.timefit.params.zeta, 0.6, 1e-7);
+  EXPECT_NEAR(r.timefit.offset_mps2, 0.0, 1e-6);
+  EXPECT_LT(r.timefit.rms_residual_mps2, 1e-6);
+  EXPECT_EQ(r.timefit.impact_index, std::size_t(std::ceil(test::impact_time(s) * s.fs_hz)));
 }
