@@ -10,7 +10,7 @@
 namespace pfw {
 
 namespace {
-constexpr std::size_t kPairBlock = 4096;      // fixed block sizes: reductions in
+constexpr std::size_t kPairBlockParticles = 256;  // fixed block sizes: reductions in
 constexpr std::size_t kParticleBlock = 1024;  // block order are thread-count independent
 // Below this many items a loop runs on one thread: waking a team costs more
 // than the work (and much more on a loaded machine). Results are unchanged,
@@ -178,9 +178,11 @@ void Simulation::rebuild() {
   grid_.build_pairs(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), parts_.radius_m.data(), n,
                     p_.skin_m, pairs_);
   const std::size_t np = pairs_.size();
-  pair_hist_.assign(np, k::ContactHistory{});
+  // History and force slots are only read while a pair touches, and a pair
+  // that starts touching zeroes its history: no need to clear them here.
+  pair_hist_.resize(np);
   pair_touch_.assign(np, 0);
-  pair_force_.assign(np, PairForce{});
+  pair_force_.resize(np);
 
   // 4. Carry the history over by a merge of the two sorted lists. Every
   // touching pair is within reach, so each carried contact is found.
@@ -212,40 +214,54 @@ void Simulation::rebuild() {
 
 void Simulation::pair_forces() {
   const Particles& q = parts_;
-  const std::size_t np = pairs_.size();
-  const std::size_t nb = blocks(np, kPairBlock);
+  const std::size_t n = q.size();
+  // Blocks of whole particles: all pairs of a particle as i fall in one
+  // block, so its side of each contact is summed here, in pair order, and
+  // only j's side is left in the pair's slot for the particle pass.
+  const std::size_t nb = blocks(n, kPairBlockParticles);
   pair_block_sums_.assign(nb, Sums{});
+  pair_sum_force_.resize(n);
+  pair_sum_torque_.resize(n);
   const double dt = p_.step_s;
-#pragma omp parallel for schedule(static) if (np >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 1) if (pairs_.size() >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
-    const std::size_t k1 = std::min(np, (b + 1) * kPairBlock);
-    for (std::size_t kk = b * kPairBlock; kk < k1; ++kk) {
-      const std::uint32_t i = pairs_.i[kk], j = pairs_.j[kk];
-      const k::Vec3 pi{q.x_m[i], q.y_m[i], q.z_m[i]}, pj{q.x_m[j], q.y_m[j], q.z_m[j]};
-      const double ri = q.radius_m[i], rj = q.radius_m[j];
-      const k::ContactGeom g = k::sphere_sphere(pi, ri, pj, rj);
-      if (g.overlap_m <= 0.0) {
-        if (pair_touch_[kk]) {  // contact ended: its history and force go
-          pair_touch_[kk] = 0;
-          pair_hist_[kk] = k::ContactHistory{};
-          pair_force_[kk] = PairForce{};
+    const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
+    for (std::size_t i = b * kPairBlockParticles; i < i1; ++i) {
+      const k::Vec3 pi{q.x_m[i], q.y_m[i], q.z_m[i]};
+      const double ri = q.radius_m[i];
+      k::Vec3 fi{}, ti{};
+      for (std::uint32_t kk = pairs_.first[i]; kk < pairs_.first[i + 1]; ++kk) {
+        const std::uint32_t j = pairs_.j[kk];
+        const double rj = q.radius_m[j];
+        const k::ContactGeom g = k::sphere_sphere(pi, ri, {q.x_m[j], q.y_m[j], q.z_m[j]}, rj);
+        if (g.overlap_m <= 0.0) {
+          pair_touch_[kk] = 0;  // a contact that ended forgets its history and force
+          continue;
         }
-        continue;
+        if (!pair_touch_[kk]) {  // a new contact starts from zero history
+          pair_hist_[kk] = k::ContactHistory{};
+          pair_touch_[kk] = 1;
+        }
+        const k::Vec3 wi{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
+        const k::Vec3 wj{q.wx_radps[j], q.wy_radps[j], q.wz_radps[j]};
+        const double li = ri - 0.5 * g.overlap_m, lj = rj - 0.5 * g.overlap_m;  // lever arms
+        // Velocity of i relative to j at the contact point.
+        const k::Vec3 v_rel =
+            k::Vec3{q.vx_mps[i] - q.vx_mps[j], q.vy_mps[i] - q.vy_mps[j], q.vz_mps[i] - q.vz_mps[j]} -
+            k::cross(li * wi + lj * wj, g.normal);
+        const double mi = q.mass_kg[i], mj = q.mass_kg[j];
+        const k::ContactCoeffs c =
+            mats_.coeffs(q.species[i], q.species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
+        const k::ContactOut o = k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], dt);
+        const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
+        fi += o.force_n;
+        ti += -li * nxf + o.rolling_torque_nm;
+        pair_force_[kk] = PairForce{o.force_n, -lj * nxf - o.rolling_torque_nm};
+        s.add(o);
       }
-      pair_touch_[kk] = 1;
-      const k::Vec3 wi{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
-      const k::Vec3 wj{q.wx_radps[j], q.wy_radps[j], q.wz_radps[j]};
-      const double li = ri - 0.5 * g.overlap_m, lj = rj - 0.5 * g.overlap_m;  // lever arms
-      // Velocity of i relative to j at the contact point.
-      const k::Vec3 v_rel = k::Vec3{q.vx_mps[i] - q.vx_mps[j], q.vy_mps[i] - q.vy_mps[j], q.vz_mps[i] - q.vz_mps[j]} -
-                            k::cross(li * wi + lj * wj, g.normal);
-      const double mi = q.mass_kg[i], mj = q.mass_kg[j];
-      const k::ContactCoeffs c = mats_.coeffs(q.species[i], q.species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
-      const k::ContactOut o = k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], dt);
-      const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
-      pair_force_[kk] = PairForce{o.force_n, -li * nxf + o.rolling_torque_nm, -lj * nxf - o.rolling_torque_nm};
-      s.add(o);
+      pair_sum_force_[i] = fi;
+      pair_sum_torque_[i] = ti;
     }
     pair_block_sums_[b] = s;
   }
@@ -260,7 +276,7 @@ void Simulation::particle_pass(bool kick) {
   part_block_loads_.assign(nb * nw, WallLoad{});
   const double dt = p_.step_s;
   const k::Vec3 grav = p_.gravity_mps2;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     WallLoad* loads = part_block_loads_.data() + b * nw;
@@ -269,12 +285,14 @@ void Simulation::particle_pass(bool kick) {
       const double m = q.mass_kg[i];
       k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
       // Pairs: as i, then as j, each in ascending pair order.
-      for (std::uint32_t kk = pairs_.first[i]; kk < pairs_.first[i + 1]; ++kk) {
-        f += pair_force_[kk].force_on_i_n;
-        t += pair_force_[kk].torque_on_i_nm;
-      }
+      // Its contacts as i (summed by the pair pass), then as j in ascending
+      // pair order; only touching pairs are read: most of the list is skin.
+      f += pair_sum_force_[i];
+      t += pair_sum_torque_[i];
       for (std::uint32_t e = jfirst_[i]; e < jfirst_[i + 1]; ++e) {
-        const PairForce& pf = pair_force_[jpairs_[e]];
+        const std::uint32_t kk = jpairs_[e];
+        if (!pair_touch_[kk]) continue;
+        const PairForce& pf = pair_force_[kk];
         f -= pf.force_on_i_n;
         t += pf.torque_on_j_nm;
       }

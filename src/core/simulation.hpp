@@ -4,8 +4,9 @@
 //   2. walls placed at the new time
 //   3. neighbour rebuild if any particle moved half the skin (or a mesh wall
 //      and a particle together moved a full skin) since the last build
-//   4. particle-particle contact forces, one pair at a time (parallel over
-//      pairs); each pair writes only its own slot, so there are no races
+//   4. particle-particle contact forces (parallel over blocks of particles,
+//      each taking its pairs as i): a particle's side of each contact is
+//      summed at once, j's side goes to the pair's own slot; no races
 //   5. per particle: wall contacts, gather of its pairs' forces in a fixed
 //      order, gravity, second half kick      (parallel over particles)
 //   6. energy and wall-load sums reduced in fixed blocks, in block order
@@ -56,8 +57,8 @@ public:
   void refresh();
 
 private:
-  struct PairForce {  // what pair k applies to its two particles
-    k::Vec3 force_on_i_n, torque_on_i_nm, torque_on_j_nm;
+  struct PairForce {  // what pair k applies to its particle j (i's side is summed at once)
+    k::Vec3 force_on_i_n, torque_on_j_nm;
   };
   struct WallSlot {   // wall contact history of a particle
     int wall = -1, element = 0;
@@ -97,6 +98,7 @@ private:
   std::vector<k::ContactHistory> pair_hist_;
   std::vector<std::uint8_t> pair_touch_;
   std::vector<PairForce> pair_force_;
+  std::vector<k::Vec3> pair_sum_force_, pair_sum_torque_;  // per particle: its contacts as i
   std::vector<std::uint32_t> jfirst_, jpairs_;  // pairs in which p is j (CSR)
   std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
   MeshCandidates mesh_cand_;
