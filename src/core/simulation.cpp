@@ -182,7 +182,6 @@ void Simulation::rebuild() {
   // that starts touching zeroes its history: no need to clear them here.
   pair_hist_.resize(np);
   pair_touch_.assign(np, 0);
-  pair_force_.resize(np);
 
   // 4. Carry the history over by a merge of the two sorted lists. Every
   // touching pair is within reach, so each carried contact is found.
@@ -199,9 +198,13 @@ void Simulation::rebuild() {
   jfirst_.assign(n + 1, 0);
   for (std::size_t q = 0; q < np; ++q) ++jfirst_[pairs_.j[q] + 1];
   for (std::size_t p = 0; p < n; ++p) jfirst_[p + 1] += jfirst_[p];
-  jpairs_.resize(np);
+  // jslot_[k]: where pair k's j-side goes in the transposed arrays, so the
+  // pair pass scatters its writes and the particle pass reads in sequence.
+  jslot_.resize(np);
   std::vector<std::uint32_t> fill(jfirst_.begin(), jfirst_.end() - 1);
-  for (std::size_t q = 0; q < np; ++q) jpairs_[fill[pairs_.j[q]]++] = static_cast<std::uint32_t>(q);
+  for (std::size_t q = 0; q < np; ++q) jslot_[q] = fill[pairs_.j[q]]++;
+  jside_.resize(np);
+  jtouch_.assign(np, 0);
 
   // 6. Mesh candidates and the reference positions.
   if (any_mesh_)
@@ -237,6 +240,7 @@ void Simulation::pair_forces() {
         const k::ContactGeom g = k::sphere_sphere(pi, ri, {q.x_m[j], q.y_m[j], q.z_m[j]}, rj);
         if (g.overlap_m <= 0.0) {
           pair_touch_[kk] = 0;  // a contact that ended forgets its history and force
+          jtouch_[jslot_[kk]] = 0;
           continue;
         }
         if (!pair_touch_[kk]) {  // a new contact starts from zero history
@@ -257,7 +261,9 @@ void Simulation::pair_forces() {
         const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
         fi += o.force_n;
         ti += -li * nxf + o.rolling_torque_nm;
-        pair_force_[kk] = PairForce{o.force_n, -lj * nxf - o.rolling_torque_nm};
+        const std::uint32_t e = jslot_[kk];
+        jside_[e] = PairForce{o.force_n, -lj * nxf - o.rolling_torque_nm};
+        jtouch_[e] = 1;
         s.add(o);
       }
       pair_sum_force_[i] = fi;
@@ -284,17 +290,14 @@ void Simulation::particle_pass(bool kick) {
     for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
       const double m = q.mass_kg[i];
       k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
-      // Pairs: as i, then as j, each in ascending pair order.
       // Its contacts as i (summed by the pair pass), then as j in ascending
       // pair order; only touching pairs are read: most of the list is skin.
       f += pair_sum_force_[i];
       t += pair_sum_torque_[i];
       for (std::uint32_t e = jfirst_[i]; e < jfirst_[i + 1]; ++e) {
-        const std::uint32_t kk = jpairs_[e];
-        if (!pair_touch_[kk]) continue;
-        const PairForce& pf = pair_force_[kk];
-        f -= pf.force_on_i_n;
-        t += pf.torque_on_j_nm;
+        if (!jtouch_[e]) continue;
+        f -= jside_[e].force_on_i_n;
+        t += jside_[e].torque_on_j_nm;
       }
       if (nw > 0) wall_forces(i, f, t, s, loads);
       q.fx_n[i] = f.x; q.fy_n[i] = f.y; q.fz_n[i] = f.z;

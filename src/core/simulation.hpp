@@ -97,9 +97,12 @@ private:
   PairList pairs_;
   std::vector<k::ContactHistory> pair_hist_;
   std::vector<std::uint8_t> pair_touch_;
-  std::vector<PairForce> pair_force_;
   std::vector<k::Vec3> pair_sum_force_, pair_sum_torque_;  // per particle: its contacts as i
-  std::vector<std::uint32_t> jfirst_, jpairs_;  // pairs in which p is j (CSR)
+  // Pairs in which particle p is j, in ascending pair order (CSR over p):
+  // their j-side forces and touching flags, and each pair's slot there.
+  std::vector<std::uint32_t> jfirst_, jslot_;
+  std::vector<PairForce> jside_;
+  std::vector<std::uint8_t> jtouch_;
   std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
   MeshCandidates mesh_cand_;
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
