@@ -8,7 +8,8 @@ namespace pfw::ident {
 
 // PIA step 3: A exp(-alpha t) against the Hilbert envelope y(t). Params (A,
 // alpha). Residuals are relative, (A exp(-alpha t) - y) / y: every part of
-// the decay counts alike, not only its first, largest samples.
+// the decay counts alike, not only its first, largest samples. Needs y > 0
+// (fit_envelope passes only positive samples).
 class ExpDecayModel : public ResidualModel {
 public:
   ExpDecayModel(std::vector<double> t_s, std::vector<double> y) : t_(std::move(t_s)), y_(std::move(y)) {}

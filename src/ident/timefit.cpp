@@ -92,7 +92,7 @@ TimefitResult run_timefit(const TimefitInput& in) {
   const LsdofDropModel m0 = make_model(in.impact);
   const Start start = grid_start(m0);
   FitResult best;
-  best.sse = std::numeric_limits<double>::infinity();
+  double best_ms = std::numeric_limits<double>::infinity();
   std::size_t best_impact = in.impact;
   const int before = int(std::lround(kImpactSearchBeforeS * in.fs_hz));
   for (int d = -before; d <= kImpactSearchAfter; ++d) {
@@ -106,10 +106,12 @@ TimefitResult run_timefit(const TimefitInput& in) {
     p0[2] *= std::exp(-p0[1] * wn * d * dt);
     const LsdofDropModel m = make_model(std::size_t(cand));
     FitResult fr = lm_fit(m, p0);
-    // Compare candidates on the common part of their segments would be fairer,
-    // but every candidate's segment ends at its window end and starts in the
-    // flat free fall, so the sums are comparable to within the noise.
-    if (fr.sse < best.sse) {
+    // The candidates' segments differ by a shift of at most 15 samples and
+    // all start in the flat free fall; the mean square (not the sum) keeps
+    // the comparison fair where a short free fall clips a segment's start.
+    const double ms = fr.sse / double(m.num_residuals());
+    if (ms < best_ms) {
+      best_ms = ms;
       best = std::move(fr);
       best_impact = std::size_t(cand);
     }
