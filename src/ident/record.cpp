@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include <filesystem>
+#include "common/atomic_file.hpp"
 #include "common/input_error.hpp"
 
 namespace pfw::ident {
@@ -194,22 +194,6 @@ std::string format_record_csv(const Record& r) {
   return out;
 }
 
-void write_record_csv(const std::string& path, const Record& r) {
-  // Write-then-rename as common/atomic_file.hpp does (that header's
-  // temp_path_for trips GCC 12's false -Wrestrict positive, PR 105329, when
-  // inlined here; the name is built by append instead).
-  const std::filesystem::path final_path(path);
-  std::string name(".");
-  name.append(final_path.filename().string());
-  name.append(".partial");
-  const auto tmp = final_path.parent_path() / name;
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
-    f << format_record_csv(r);
-    if (!f.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, final_path);
-}
+void write_record_csv(const std::string& path, const Record& r) { write_text_atomic(path, format_record_csv(r)); }
 
 }  // namespace pfw::ident
