@@ -169,6 +169,18 @@ void validate_record(const Record& r) {
   }
 }
 
+Record virtual_record(std::vector<double> accel_mps2, double fs_hz, std::map<std::string, std::string> metadata,
+                      std::string name, double t0_s) {
+  Record r;
+  r.time_s.resize(accel_mps2.size());
+  for (std::size_t i = 0; i < accel_mps2.size(); ++i) r.time_s[i] = t0_s + double(i) / fs_hz;
+  r.accel_mps2 = std::move(accel_mps2);
+  r.metadata = std::move(metadata);
+  r.source_file = std::move(name);
+  validate_record(r);
+  return r;
+}
+
 Record read_record_csv(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "", "cannot open the record file");

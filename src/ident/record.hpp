@@ -35,6 +35,11 @@ struct Record {
 // Known metadata keys; their values must parse as finite numbers.
 inline const char* const kKnownMetaKeys[] = {"rpm", "mass_kg", "fill_pct", "gravity_mps2"};
 
+// A virtual record (the simulator's accelerometer): samples at t0_s + i / fs_hz.
+// Validated like a file; errors name `name` and "sample i".
+Record virtual_record(std::vector<double> accel_mps2, double fs_hz, std::map<std::string, std::string> metadata,
+                      std::string name = "virtual", double t0_s = 0.0);
+
 // Reads a record CSV (format in docs/identification.md). Throws pfw::InputError
 // naming the file, the line and the rule for every kind of bad record.
 Record read_record_csv(const std::string& path);

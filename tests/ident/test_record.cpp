@@ -126,3 +126,24 @@ TEST(Record, MassFromMetadataOrOverride) {
   EXPECT_THROW(identify(rec, IdentOptions{}), InputError);
   EXPECT_NO_THROW(identify(rec, o));
 }
+
+TEST(Record, VirtualRecordGoesThroughTheSamePath) {
+  // What a simulation does with its virtual accelerometer.
+  test::DropSpec s;
+  const auto file_like = test::make_drop(s);
+  auto v = virtual_record(file_like.accel_mps2, 500.0, file_like.metadata, "run_001/accel");
+  EXPECT_EQ(v.source_file, "run_001/accel");
+  EXPECT_TRUE(v.source_line.empty());
+  const auto a = identify(v, IdentOptions{});
+  const auto b = identify(file_like, IdentOptions{});
+  EXPECT_EQ(a.pia.params.zeta, b.pia.params.zeta);
+  EXPECT_EQ(a.timefit.params.fn_hz, b.timefit.params.fn_hz);
+  std::vector<double> bad(100, 0.0);
+  bad[40] = std::nan("");
+  try {
+    virtual_record(bad, 500.0, {}, "run_002/accel");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "sample 40");
+  }
+}
