@@ -9,5 +9,6 @@ namespace pfw::cli {
 void register_run(CLI::App& app, int& exit_code);
 void register_bench(CLI::App& app, int& exit_code);
 void register_identify(CLI::App& app, int& exit_code);
+void register_diagnose(CLI::App& app, int& exit_code);
 
 }  // namespace pfw::cli

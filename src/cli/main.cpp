@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   pfw::cli::register_run(app, exit_code);
   pfw::cli::register_bench(app, exit_code);
   pfw::cli::register_identify(app, exit_code);
+  pfw::cli::register_diagnose(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
