@@ -35,6 +35,7 @@ int bench_command(const BenchArgs& a) {
                 ls.scene.time_step.explanation.c_str(), static_cast<long long>(a.settle_steps));
   sim.advance(a.settle_steps);
   const std::int64_t builds0 = sim.neighbour_builds();
+  const StageTiming split0 = sim.timing();
   const double t0 = wall_clock_s();
   sim.advance(a.steps);
   const double seconds = wall_clock_s() - t0;
@@ -56,6 +57,12 @@ int bench_command(const BenchArgs& a) {
       {"time_step_s", sim.step_s()},
       {"kinetic_j", s.energy.kinetic_total_j()},
       {"peak_rss_mb", peak_rss_mb()}};
+  const StageTiming& split = sim.timing();
+  j["stage_seconds"] = {{"integrate", split.integrate_s - split0.integrate_s},
+                        {"rebuild_check", split.rebuild_check_s - split0.rebuild_check_s},
+                        {"rebuild", split.rebuild_s - split0.rebuild_s},
+                        {"pair_forces", split.pair_forces_s - split0.pair_forces_s},
+                        {"particle_pass", split.particle_pass_s - split0.particle_pass_s}};
   if (a.json) {
     std::cout << j.dump() << "\n";
   } else {
@@ -63,6 +70,7 @@ int bench_command(const BenchArgs& a) {
                 static_cast<long long>(a.steps), seconds, j["particle_steps_per_s"].get<double>(),
                 j["contacts_per_particle"].get<double>(), static_cast<long long>(sim.neighbour_builds() - builds0),
                 peak_rss_mb());
+    std::printf("  time split: %s\n", j["stage_seconds"].dump().c_str());
   }
   return 0;
 }

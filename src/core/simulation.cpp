@@ -1,6 +1,7 @@
 #include "core/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -56,13 +57,27 @@ void Simulation::refresh() {
 }
 
 void Simulation::step() {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
   kick_drift();
   time_s_ = static_cast<double>(step_ + 1) * p_.step_s;  // no accumulated round-off
   for (Wall& w : walls_) w.place(time_s_);
-  if (needs_rebuild()) rebuild();
+  const auto t1 = clock::now();
+  const bool rebuild_now = needs_rebuild();
+  const auto t2 = clock::now();
+  if (rebuild_now) rebuild();
+  const auto t3 = clock::now();
   pair_forces();
+  const auto t4 = clock::now();
   particle_pass(true);
   reduce();
+  const auto t5 = clock::now();
+  auto sec = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
+  timing_.integrate_s += sec(t1 - t0);
+  timing_.rebuild_check_s += sec(t2 - t1);
+  timing_.rebuild_s += sec(t3 - t2);
+  timing_.pair_forces_s += sec(t4 - t3);
+  timing_.particle_pass_s += sec(t5 - t4);
   ++step_;
 }
 
@@ -322,16 +337,16 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
   const Particles& q = parts_;
   const double m = q.mass_kg[i], r = q.radius_m[i], dt = p_.step_s;
   const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
+  WallSlot* slots = wall_slots_.data() + i * kWallSlots;
+  if (!may_touch_a_wall(walls_, mesh_cand_, i, p, r)) {  // most particles
+    if (slots[0].wall >= 0)  // forget the contacts that ended
+      for (int h = 0; h < kWallSlots; ++h) slots[h] = WallSlot{};
+    return;
+  }
   const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
   const k::Vec3 w{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
   WallHit hits[kWallSlots];
   const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits, kWallSlots);
-  WallSlot* slots = wall_slots_.data() + i * kWallSlots;
-  if (nh == 0) {  // most particles: no wall contact, and none to forget
-    if (slots[0].wall >= 0)
-      for (int h = 0; h < kWallSlots; ++h) slots[h] = WallSlot{};
-    return;
-  }
   WallSlot next[kWallSlots];
   for (int h = 0; h < nh; ++h) {
     const WallHit& hit = hits[h];

@@ -24,6 +24,16 @@
 
 namespace pfw {
 
+// Wall time spent in each stage of the pipeline since the start, s (the
+// split LAMMPS prints as Pair/Neigh/Modify): for `pfwheel bench` and profiling.
+struct StageTiming {
+  double integrate_s = 0;      // first half kick and drift, wall placement
+  double rebuild_check_s = 0;  // the displacement test
+  double rebuild_s = 0;        // binning, re-sorting, pair search, history carry-over
+  double pair_forces_s = 0;    // particle-particle contacts
+  double particle_pass_s = 0;  // wall contacts, force gather, second half kick, sums
+};
+
 struct SimulationParams {
   double step_s = 0;
   double skin_m = 0;
@@ -47,6 +57,7 @@ public:
   const std::vector<Wall>& walls() const { return walls_; }
   std::int64_t neighbour_builds() const { return builds_; }
   std::size_t pair_list_size() const { return pairs_.size(); }
+  const StageTiming& timing() const { return timing_; }
 
   // Energies (states at the end of the last step, running integrals since
   // the start), contact counts and wall loads of the last step.
@@ -115,6 +126,7 @@ private:
   std::vector<Sums> pair_block_sums_, part_block_sums_;
   std::vector<WallLoad> part_block_loads_;      // walls_.size() per particle block
   EnergyLedger ledger_;                         // running integrals
+  StageTiming timing_;
   Sums last_;                                   // states of the last step
   std::int64_t last_wall_contacts_ = 0;
   std::vector<WallLoad> last_loads_;

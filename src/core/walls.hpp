@@ -62,6 +62,31 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
                            const double* z, const double* radius, std::size_t n, double skin_m,
                            MeshCandidates& out);
 
+// Whether particle i (centre p, radius r) may touch any wall now: the exact
+// test for the analytic walls, "has candidates" for meshes. The force pass
+// skips the full contact search for the many particles away from the walls.
+inline bool may_touch_a_wall(const std::vector<Wall>& walls, const MeshCandidates& cand, std::size_t i,
+                             k::Vec3 p, double r) {
+  for (const Wall& w : walls) {
+    switch (w.kind) {
+      case WallKind::plane:
+        if (k::dot(p - w.point_m, w.direction) < r) return true;
+        break;
+      case WallKind::disc:
+        if (k::sphere_disc(p, r, w.point_m, w.direction, w.radius_m).overlap_m > 0.0) return true;
+        break;
+      case WallKind::cylinder:
+        if (k::sphere_cylinder_inside(p, r, w.point_m, w.direction, w.radius_m, w.half_length_m).overlap_m > 0.0)
+          return true;
+        break;
+      case WallKind::mesh:
+        if (!cand.start.empty() && cand.start[i + 1] > cand.start[i]) return true;
+        break;
+    }
+  }
+  return false;
+}
+
 // All contacts of one particle with the walls, at most max_hits; edge and
 // vertex contacts on a mesh that coincide with a face contact or another
 // edge/vertex contact of the same particle are dropped so that a sphere
