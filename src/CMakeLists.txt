@@ -8,6 +8,7 @@ add_dependencies(pfw_common pfw_version_header)
 # Dependencies point one way along the data flow:
 #   kernels -> core -> io -> cli ;  ident -> io -> cli
 add_subdirectory(core)
+add_subdirectory(rig)
 add_subdirectory(ident)
 add_subdirectory(io)
 add_subdirectory(cli)

@@ -6,11 +6,13 @@
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
 #include "pfw/version.hpp"
+#include "rig/bullet_info.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"pfwheel: discrete-element simulator of a particle-filled wheel "
                "and its rolling drop test"};
-  app.set_version_flag("--version", std::string("pfwheel ") + pfw::kVersion);
+  app.set_version_flag("--version", std::string("pfwheel ") + pfw::kVersion + " (Bullet " +
+                                        pfw::rig::bullet_version() + ")");
   app.require_subcommand(1);
   int exit_code = pfw::kExitOk;
   pfw::cli::register_run(app, exit_code);

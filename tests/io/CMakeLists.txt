@@ -47,6 +47,12 @@ if(PFW_CLI_RUN_READY)
                  "walls[2].mesh_file: value 'no_such_mesh.stl': must name an existing file")
   pfw_bad_config(bad_set_path good.yaml
                  "--set walls[0].motoin.rpm=44: no key 'walls[0].motoin' in the config schema" "walls[0].motoin.rpm=44")
+  # A time step above the stable limit (the Rayleigh time) is refused with the limit.
+  pfw_bad_config(step_above_limit good.yaml
+                 "time.step_s: value '0.01': above the stable limit: the Rayleigh time T_R = 0.0003297 s" "time.step_s=0.01")
+  # A lattice that cannot hold the count is refused before anything is written.
+  pfw_bad_config(lattice_too_small good.yaml
+                 "particles.count: value '1000000': the lattice inside wall" "particles.count=1000000")
   pfw_bad_config(bad_set_value good.yaml
                  "particles.count: value '-5': must be >= 1 (value from --set)" "particles.count=-5")
 endif()
