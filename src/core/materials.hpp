@@ -28,6 +28,11 @@ public:
 
   int index_of(const std::string& name) const;  // throws std::out_of_range
   std::size_t size() const { return materials_.size(); }
+  // Whether any pair of materials has rolling resistance.
+  bool any_rolling() const {
+    for (const PairProperties& p : pairs_) if (p.mu_r > 0.0) return true;
+    return false;
+  }
   const MaterialConfig& material(int i) const { return materials_[static_cast<std::size_t>(i)]; }
   const PairProperties& pair(int a, int b) const {
     return pairs_[static_cast<std::size_t>(a) * materials_.size() + static_cast<std::size_t>(b)];

@@ -43,6 +43,7 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
     if (!known && frames_.size() < 4) frames_.push_back(w.motion);
   }
   for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
+  rolling_ = mats_.any_rolling();
   wall_slots_.assign(parts_.size() * kWallSlots, WallSlot{});
   last_loads_.assign(walls_.size(), WallLoad{});
   for (Wall& w : walls_) w.place(0.0);
@@ -157,10 +158,11 @@ bool Simulation::needs_rebuild() const {
 void Simulation::rebuild() {
   const std::size_t n = parts_.size();
   // 1. Keep the history of the contacts that are touching now.
-  struct Carried { std::uint32_t i, j; k::ContactHistory h; };
+  struct Carried { std::uint32_t i, j; k::ContactHistory h; k::RollingHistory r; };
   std::vector<Carried> carried;
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (pair_touch_[k]) carried.push_back({pairs_.i[k], pairs_.j[k], pair_hist_[k]});
+    if (pair_touch_[k])
+      carried.push_back({pairs_.i[k], pairs_.j[k], pair_hist_[k], rolling_ ? pair_roll_[k] : k::RollingHistory{}});
 
   // 2. Bin; every sort_every_builds builds, re-sort the particles by cell.
   const double cell = 2.0 * rmax_m_ + p_.skin_m;
@@ -180,7 +182,7 @@ void Simulation::rebuild() {
       if (a > b) {  // roles swap: the history is i's relative to j, so it flips
         std::swap(a, b);
         c.h.tangential_m = -c.h.tangential_m;
-        c.h.rolling_nm = -c.h.rolling_nm;
+        c.r.rolling_nm = -c.r.rolling_nm;
       }
       c.i = a; c.j = b;
     }
@@ -196,6 +198,7 @@ void Simulation::rebuild() {
   // History and force slots are only read while a pair touches, and a pair
   // that starts touching zeroes its history: no need to clear them here.
   pair_hist_.resize(np);
+  if (rolling_) pair_roll_.resize(np);
   pair_touch_.assign(np, 0);
 
   // 4. Carry the history over by a merge of the two sorted lists. Every
@@ -205,6 +208,7 @@ void Simulation::rebuild() {
     while (k < np && (pairs_.i[k] < c.i || (pairs_.i[k] == c.i && pairs_.j[k] < c.j))) ++k;
     if (k < np && pairs_.i[k] == c.i && pairs_.j[k] == c.j) {
       pair_hist_[k] = c.h;
+      if (rolling_) pair_roll_[k] = c.r;
       pair_touch_[k] = 1;
     }
   }
@@ -260,6 +264,7 @@ void Simulation::pair_forces() {
         }
         if (!pair_touch_[kk]) {  // a new contact starts from zero history
           pair_hist_[kk] = k::ContactHistory{};
+          if (rolling_) pair_roll_[kk] = k::RollingHistory{};
           pair_touch_[kk] = 1;
         }
         const k::Vec3 wi{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
@@ -272,7 +277,8 @@ void Simulation::pair_forces() {
         const double mi = q.mass_kg[i], mj = q.mass_kg[j];
         const k::ContactCoeffs c =
             mats_.coeffs(q.species[i], q.species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
-        const k::ContactOut o = k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], dt);
+        const k::ContactOut o =
+            k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], rolling_ ? &pair_roll_[kk] : nullptr, dt);
         const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
         fi += o.force_n;
         ti += -li * nxf + o.rolling_torque_nm;
@@ -353,7 +359,11 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     next[h].wall = hit.wall;
     next[h].element = hit.element;
     for (int o = 0; o < kWallSlots; ++o)
-      if (slots[o].wall == hit.wall && slots[o].element == hit.element) { next[h].history = slots[o].history; break; }
+      if (slots[o].wall == hit.wall && slots[o].element == hit.element) {
+        next[h].history = slots[o].history;
+        next[h].rolling = slots[o].rolling;
+        break;
+      }
     const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
     const double lever = r - 0.5 * hit.geom.overlap_m;
     const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
@@ -361,7 +371,7 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
     const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
     const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
-                                                next[h].history, dt);
+                                                next[h].history, &next[h].rolling, dt);
     f += o.force_n;
     t += -lever * k::cross(hit.geom.normal, o.force_tangential_n) + o.rolling_torque_nm;
     WallLoad& L = loads[hit.wall];

@@ -74,6 +74,7 @@ private:
   struct WallSlot {   // wall contact history of a particle
     int wall = -1, element = 0;
     k::ContactHistory history;
+    k::RollingHistory rolling;
   };
   static constexpr int kWallSlots = 6;
   struct Sums {       // one block's contributions to the step totals
@@ -107,6 +108,8 @@ private:
   NeighbourGrid grid_;
   PairList pairs_;
   std::vector<k::ContactHistory> pair_hist_;
+  std::vector<k::RollingHistory> pair_roll_;     // only where rolling resistance is on
+  bool rolling_ = false;
   std::vector<std::uint8_t> pair_touch_;
   std::vector<k::Vec3> pair_sum_force_, pair_sum_torque_;  // per particle: its contacts as i
   // Pairs in which particle p is j, in ascending pair order (CSR over p):

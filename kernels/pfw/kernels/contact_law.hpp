@@ -30,10 +30,14 @@ struct ContactCoeffs {
 };
 
 // History carried by a contact from step to step.
+// (32 bytes each: the force loop streams one per contact, so rolling
+// history is kept apart and only where rolling resistance is on.)
 struct ContactHistory {
-  Vec3 tangential_m;   // Mindlin spring displacement xi
-  Vec3 rolling_nm;     // EPSD rolling torque
+  Vec3 tangential_m;                        // Mindlin spring displacement xi
   double tangential_stiffness_n_per_m = 0;  // S_t of the previous step
+};
+struct RollingHistory {
+  Vec3 rolling_nm;                          // EPSD rolling torque
   double rolling_stiffness_nm_per_rad = 0;  // k_r of the previous step
 };
 
@@ -48,9 +52,10 @@ struct ContactOut {
 };
 
 // g: geometry (overlap > 0); v_rel: velocity of i relative to j at the
-// contact point; w_rel: angular velocity of i minus that of j.
+// contact point; w_rel: angular velocity of i minus that of j; hr: rolling
+// history, or nullptr where no material pair has rolling resistance.
 PFW_HD PFW_INLINE ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, Vec3 w_rel,
-                                          const ContactCoeffs& c, ContactHistory& h,
+                                          const ContactCoeffs& c, ContactHistory& h, RollingHistory* hr,
                                           double dt_s) {
   ContactOut o;
   const Vec3 n = g.normal;
@@ -76,8 +81,8 @@ PFW_HD PFW_INLINE ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, 
   o.dissipated_tangential_damping_j = t.dissipated_damping_j;
   o.stiffness_work_j = t.stiffness_work_j;
 
-  if (c.mu_r > 0.0) {
-    const RollingOut r = epsd_rolling(h.rolling_nm, h.rolling_stiffness_nm_per_rad, n, w_rel, dt_s, s_n, c.mu_r, c.r_eff_m, f_cap);
+  if (c.mu_r > 0.0 && hr) {
+    const RollingOut r = epsd_rolling(hr->rolling_nm, hr->rolling_stiffness_nm_per_rad, n, w_rel, dt_s, s_n, c.mu_r, c.r_eff_m, f_cap);
     o.rolling_torque_nm = r.torque_nm;
     o.elastic_rolling_j = r.elastic_j;
     o.dissipated_rolling_j = r.dissipated_j;
