@@ -6,9 +6,10 @@ target_link_libraries(pfw_common INTERFACE pfw_flags)
 add_dependencies(pfw_common pfw_version_header)
 
 # Dependencies point one way along the data flow:
-#   kernels -> core -> io -> cli ;  ident -> io -> cli
+#   kernels -> core -> io -> cli ;  ident -> io -> cli ;  ident -> diagnose -> cli
 add_subdirectory(core)
 add_subdirectory(rig)
 add_subdirectory(ident)
+add_subdirectory(diagnose)
 add_subdirectory(io)
 add_subdirectory(cli)

@@ -1,0 +1,202 @@
+// Tests of the diagnosis stage: statistics, the independent generator, and
+// hidden effects that the diagnosis must name (docs/diagnosis.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "common/input_error.hpp"
+#include "diagnose/diagnose.hpp"
+#include "synthetic_drop.hpp"
+#include "synthetic_effects.hpp"
+
+using namespace pfw;
+
+namespace {
+
+// ---- statistics ----
+
+TEST(DiagnoseStats, ChiSquareTailMatchesTables) {
+  // 95 % points of the chi-square distribution (Abramowitz & Stegun, Table 26.8).
+  EXPECT_NEAR(diagnose::chi2_sf(3.841459, 1), 0.05, 1e-6);
+  EXPECT_NEAR(diagnose::chi2_sf(5.991465, 2), 0.05, 1e-6);
+  EXPECT_NEAR(diagnose::chi2_sf(18.307038, 10), 0.05, 1e-6);
+  EXPECT_NEAR(diagnose::chi2_sf(2.0, 2), std::exp(-1.0), 1e-12);  // dof 2: exp(-x/2)
+  EXPECT_DOUBLE_EQ(diagnose::chi2_sf(0.0, 3), 1.0);
+}
+
+TEST(DiagnoseStats, LjungBoxSeparatesWhiteFromCorrelated) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0, 1);
+  std::vector<double> w(200), ar(200);
+  double prev = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    w[i] = n(rng);
+    prev = 0.7 * prev + n(rng);
+    ar[i] = prev;
+  }
+  EXPECT_GT(diagnose::ljung_box(w, 10).p, 0.01);
+  EXPECT_LT(diagnose::ljung_box(ar, 10).p, 1e-10);
+}
+
+// ---- the generator (test code, checked against the closed form) ----
+
+TEST(DiagnoseGenerator, LinearRk4MatchesClosedForm) {
+  test::EffectSpec s;
+  s.fn_hz = 5.0;
+  s.zeta = 0.1;
+  s.noise_sd_mps2 = s.line35_mps2 = s.line70_mps2 = 0.0;
+  const auto g = test::make_effect_drop(s);
+  test::DropSpec d;
+  d.fn_hz = 5.0;
+  d.zeta = 0.1;
+  const double t_imp = std::ceil(test::impact_time(s) * s.fs_hz) / s.fs_hz;
+  double worst = 0;
+  for (std::size_t i = 0; i < g.record.size(); ++i) {
+    const double t = g.record.time_s[i];
+    if (t < t_imp + 1e-12) continue;
+    worst = std::max(worst, std::abs(g.record.accel_mps2[i] - test::drop_accel_after_impact(d, t - t_imp)));
+  }
+  EXPECT_LT(worst, 1e-6);  // RK4 with 16 steps per sample: ~1e-9 relative of a 30 m/s^2 response
+}
+
+TEST(DiagnoseGenerator, EffectsShowTheirOwnPhysics) {
+  const auto cl = test::make_effect_drop(test::draw(test::Effect::contact_loss, 1));
+  EXPECT_GT(cl.flight_samples, 5);  // the wheel leaves the pad
+  double lo = 1e9;
+  for (double a : cl.record.accel_mps2) lo = std::min(lo, a);
+  EXPECT_GT(lo, -9.81 - 1.5);  // no tension: never below -g beyond the noise and the engine lines
+  auto fs = test::draw(test::Effect::dry_friction, 2);
+  fs.friction_mps2 = 2.0;
+  const auto fr = test::make_effect_drop(fs);
+  EXPECT_GT(fr.stop_time_s, 0.0);  // Coulomb friction stops it in finite time
+  EXPECT_LT(fr.stop_time_s, 3.0);
+}
+
+// ---- hidden effects ----
+
+// Default suite: 10 seeded draws per effect (seeds 1-10), 20 clean records.
+// The 95 % claim itself rests on the long sweep (pfw_diagnose_tool sweep,
+// label long, docs/diagnosis.md); here 9 of 10 must be named right: a rate
+// of 95 % passes that with probability 0.91, and 10 of 10 alone bounds the
+// rate below only by 74 % (one-sided 95 %, Clopper-Pearson).
+struct Tally {
+  int right = 0, n = 0;
+  double min_gain_named = 1e9;
+};
+
+Tally run_draws(test::Effect e, unsigned first, int n) {
+  diagnose::DiagnoseOptions opt;
+  Tally t;
+  for (int i = 0; i < n; ++i) {
+    const auto spec = test::draw(e, first + unsigned(i));
+    const auto d = diagnose::diagnose({test::make_effect_drop(spec).record}, opt);
+    const bool right = e == test::Effect::quadratic_damping ? !diagnose::is_candidate(d.named_cause)
+                                                            : d.named_cause == test::effect_name(e);
+    t.right += right;
+    ++t.n;
+    if (diagnose::is_candidate(d.named_cause)) {
+      t.min_gain_named = std::min(t.min_gain_named, d.gain);
+      EXPECT_GT(d.gain, 0.0) << "named " << d.named_cause << " without gain, seed " << spec.seed;
+    }
+    if (!right)
+      std::printf("  %s seed %u (fn %.3g zeta %.3g rpm %g): named %s\n", test::effect_name(e), spec.seed, spec.fn_hz,
+                  spec.zeta, spec.rpm, d.named_cause.c_str());
+  }
+  std::printf("%s: %d of %d named right\n", test::effect_name(e), t.right, t.n);
+  return t;
+}
+
+TEST(HiddenEffect, RotationLocked) { EXPECT_GE(run_draws(test::Effect::rotation_locked, 1, 10).right, 9); }
+TEST(HiddenEffect, StiffnessNonlinearity) {
+  EXPECT_GE(run_draws(test::Effect::stiffness_nonlinearity, 1, 10).right, 9);
+}
+TEST(HiddenEffect, DryFriction) { EXPECT_GE(run_draws(test::Effect::dry_friction, 1, 10).right, 9); }
+TEST(HiddenEffect, ContactLoss) { EXPECT_GE(run_draws(test::Effect::contact_loss, 1, 10).right, 9); }
+TEST(HiddenEffect, SecondMode) { EXPECT_GE(run_draws(test::Effect::second_mode, 1, 10).right, 9); }
+TEST(HiddenEffect, OutsideTheCatalogueIsNotNamed) {
+  EXPECT_GE(run_draws(test::Effect::quadratic_damping, 1, 10).right, 9);
+}
+
+TEST(HiddenEffect, CleanRecordsGiveNoneAndNoGain) {
+  diagnose::DiagnoseOptions opt;
+  int none = 0;
+  double gain_sum = 0;
+  const int n = 20;
+  for (int i = 0; i < n; ++i) {
+    const auto spec = test::draw(test::Effect::none, unsigned(101 + i));
+    const auto d = diagnose::diagnose({test::make_effect_drop(spec).record}, opt);
+    none += d.named_cause == "none";
+    // "Near zero": the best candidate's held-out gain on a clean record.
+    double best = -1e9;
+    for (const auto& v : d.verdicts)
+      if (v.applicable) best = std::max(best, v.gain);
+    gain_sum += best;
+    EXPECT_LT(best, 0.1) << "seed " << spec.seed;
+  }
+  std::printf("clean: %d of %d none, mean best candidate gain %+.4f\n", none, n, gain_sum / n);
+  EXPECT_GE(none, n - 1);
+  EXPECT_LT(std::abs(gain_sum / n), 0.03);
+}
+
+// ---- pooling, the extended models on their own ----
+
+TEST(Diagnose, PoolsRecordsOfOneCondition) {
+  auto spec = test::draw(test::Effect::rotation_locked, 3);
+  std::vector<ident::Record> recs;
+  for (unsigned k = 0; k < 3; ++k) {
+    spec.seed = 50 + k;  // new noise, same wheel and condition
+    recs.push_back(test::make_effect_drop(spec).record);
+  }
+  const auto d = diagnose::diagnose(recs, diagnose::DiagnoseOptions{});
+  EXPECT_TRUE(d.pooled);
+  EXPECT_EQ(d.records.size(), 3u);
+  EXPECT_EQ(d.named_cause, "rotation_locked");
+  EXPECT_GT(d.gain, 0.5);
+  // Another speed is another condition: refused.
+  auto other = spec;
+  other.rpm = spec.rpm + 20;
+  recs.push_back(test::make_effect_drop(other).record);
+  EXPECT_THROW(diagnose::diagnose(recs, diagnose::DiagnoseOptions{}), InputError);
+}
+
+double param(const diagnose::ModelFit& f, const std::string& name) {
+  for (const auto& [k, v] : f.parameters)
+    if (k == name) return v;
+  ADD_FAILURE() << "no parameter " << name << " in " << f.name;
+  return NAN;
+}
+
+TEST(Diagnose, ExtendedModelsReportTheirParameters) {
+  diagnose::DiagnoseOptions opt;
+  {
+    auto s = test::draw(test::Effect::rotation_locked, 4);
+    s.write_angle = true;
+    const auto f = diagnose::fit_model(test::make_effect_drop(s).record, "rotation_locked", opt);
+    EXPECT_EQ(int(param(f, "order")), s.order);
+    EXPECT_NEAR(param(f, "line_amplitude_mps2"), s.line_mps2, 0.1 * s.line_mps2);
+    EXPECT_EQ(param(f, "phase_locked_to_wheel_angle"), 1.0);
+  }
+  {
+    auto s = test::draw(test::Effect::dry_friction, 5);
+    const auto f = diagnose::fit_model(test::make_effect_drop(s).record, "dry_friction", opt);
+    EXPECT_NEAR(param(f, "friction_n"), s.friction_mps2 * s.mass_kg, 0.1 * s.friction_mps2 * s.mass_kg);
+  }
+  {
+    auto s = test::draw(test::Effect::stiffness_nonlinearity, 6);
+    const auto f = diagnose::fit_model(test::make_effect_drop(s).record, "stiffness_nonlinearity", opt);
+    // Duffing hardening (eps > 0) has a local exponent above 1, softening below.
+    EXPECT_EQ(param(f, "stiffness_exponent") > 1.0, s.duffing_eps > 0) << "eps " << s.duffing_eps;
+  }
+  {
+    auto s = test::draw(test::Effect::contact_loss, 7);
+    const auto f = diagnose::fit_model(test::make_effect_drop(s).record, "contact_loss", opt);
+    EXPECT_NEAR(param(f, "release_mps2"), s.g, 0.05 * s.g);  // free flight at -g
+    EXPECT_GT(param(f, "flight_fraction"), 0.0);
+  }
+  EXPECT_THROW(diagnose::fit_model(test::make_effect_drop(test::draw(test::Effect::none, 1)).record, "cubic_spline", opt),
+               InputError);
+}
+
+}  // namespace
