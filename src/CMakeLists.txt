@@ -9,6 +9,7 @@ add_dependencies(pfw_common pfw_version_header)
 #   kernels -> core -> io -> cli ;  ident -> io -> cli ;  ident -> diagnose -> cli
 add_subdirectory(core)
 add_subdirectory(rig)
+add_subdirectory(wheel)
 add_subdirectory(ident)
 add_subdirectory(diagnose)
 add_subdirectory(io)

@@ -1,0 +1,3 @@
+# The wheel (issue 3): rim, chainmail carcass, fill. So far: the chainmail net.
+add_library(pfw_wheel STATIC chainmail.cpp)
+target_link_libraries(pfw_wheel PUBLIC pfw_common pfw_kernels)
