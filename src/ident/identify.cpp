@@ -5,18 +5,14 @@
 #include <string>
 #include <stdexcept>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 #include "ident/butterworth.hpp"
 #include "ident/hilbert.hpp"
 
 namespace pfw::ident {
 namespace {
-// Numbers in messages as the user would write them (%g, not to_string's 6 decimals).
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 

@@ -5,16 +5,12 @@
 #include <cstdio>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 
 namespace pfw::ident {
 namespace {
-// Numbers in messages as the user would write them (%g, not to_string's 6 decimals).
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 

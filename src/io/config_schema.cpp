@@ -16,14 +16,6 @@ std::string show(const YAML::Node& node) {
   return e.c_str();
 }
 
-std::string format_number(double v) {
-  char buf[32];
-  for (int prec = 1; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
 
 std::string join(const std::vector<std::string>& items, const std::string& sep) {
   std::string out;

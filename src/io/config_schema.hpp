@@ -11,6 +11,7 @@
 // place defaults live); the reference renders them from a default-constructed T.
 //
 // Private to src/io: includes yaml-cpp, never included by core or physics code.
+#include "common/format.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -44,8 +45,7 @@ struct Context {
 
 // The node as text for messages: a scalar as written, anything else in flow style.
 std::string show(const YAML::Node& node);
-// Shortest decimal text that reads back as exactly v.
-std::string format_number(double v);
+using pfw::format_number;  // shortest decimal text that reads back as exactly v (common/format.hpp)
 std::string join(const std::vector<std::string>& items, const std::string& sep);
 
 // Range rule on a number; text completes "must be ...".
