@@ -1,0 +1,112 @@
+"""End-to-end checks of `pfwheel run` and `pfwheel bench` through the binary.
+
+Run by ctest (tests/cli/CMakeLists.txt) with PFWHEEL set to the binary and
+Debian's /usr/bin/python3 (h5py, numpy).
+"""
+import json
+import os
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+PFWHEEL = os.environ.get("PFWHEEL", "pfwheel")
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SMALL = os.path.join(SRC, "configs", "drum_small.yaml")
+ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
+
+
+def run(args, **kw):
+    return subprocess.run([PFWHEEL] + args, capture_output=True, text=True, env=ENV, **kw)
+
+
+def last_snapshot(path):
+    with h5py.File(path) as f:
+        names = sorted(f["snapshots"])
+        g = f["snapshots"][names[-1]]
+        return g["id"][:], g["position_m"][:], g["velocity_mps"][:]
+
+
+def test_run_writes_the_documented_outputs(tmp_path):
+    out = tmp_path / "run"
+    r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", "2",
+             "--set", "time.duration_s=0.02", "--set", "output.snapshot_every_steps=100",
+             "--set", "output.series_every_steps=10"])
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == ""  # --quiet
+    assert sorted(p.name for p in out.iterdir()) == ["run.h5", "run.xdmf", "summary.json"]
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "completed"
+    assert s["particles"] == 2000 and s["threads"] == 2
+    steps = s["steps"]
+    assert steps == int(np.ceil(0.02 / s["time_step_s"] - 1e-9))
+    with h5py.File(out / "run.h5") as f:
+        for key in ("config_text", "code_version", "threads", "wall_seconds", "time_step_s"):
+            assert key in f.attrs, key
+        assert "duration_s" in str(f.attrs["config_text"])
+        t = f["series/time_s"][:]
+        assert np.all(np.diff(t) > 0) and abs(t[-1] - s["simulated_seconds"]) < 1e-12
+        assert len(t) == steps // 10 + 1 + (1 if steps % 10 else 0)
+        for name in ("kinetic_translational_j", "dissipated_sliding_friction_j", "work_by_walls_j"):
+            assert f["series/energy/" + name].shape == t.shape
+        assert f["series/walls/drum/force_n"].shape == (len(t), 3)
+        snaps = sorted(f["snapshots"])
+        # Step 0, every 100th step before the last, and the last step.
+        assert len(snaps) == 1 + (steps - 1) // 100 + 1
+        ids = f["snapshots"][snaps[-1]]["id"][:]
+        assert np.array_equal(ids, np.arange(1, 2001))  # sorted by id
+    assert "<Xdmf" in (out / "run.xdmf").read_text()
+
+
+def test_same_run_is_bitwise_identical_at_one_and_two_threads(tmp_path):
+    finals = []
+    for threads in ("1", "2", "2"):
+        out = tmp_path / ("t" + threads + str(len(finals)))
+        r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", threads,
+                 "--set", "time.duration_s=0.01"])
+        assert r.returncode == 0, r.stderr
+        finals.append(last_snapshot(out / "run.h5"))
+    for other in finals[1:]:
+        for a, b in zip(finals[0], other):
+            assert np.array_equal(a, b)  # bitwise: == on every double
+
+
+def test_interrupted_run_keeps_its_output(tmp_path):
+    out = tmp_path / "long"
+    p = subprocess.Popen([PFWHEEL, "run", SMALL, "--out", str(out), "--quiet", "--threads", "1",
+                          "--set", "time.duration_s=60"], env=ENV,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while not (out / "run.h5.partial").exists() and time.time() < deadline:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted"
+    assert 0 < s["simulated_seconds"] < 60
+    ids, x, _ = last_snapshot(out / "run.h5")  # the file is whole and readable
+    assert len(ids) == 2000 and np.all(np.isfinite(x))
+    assert not (out / "run.h5.partial").exists()
+
+
+def test_bench_json_has_the_documented_keys():
+    r = run(["bench", SMALL, "--steps", "50", "--settle-steps", "10", "--threads", "1", "--json"])
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    for key in ("particles", "steps", "threads", "seconds", "particle_steps_per_s", "contacts_per_particle"):
+        assert key in j, key
+    assert j["particles"] == 2000 and j["steps"] == 50 and j["threads"] == 1
+    assert j["particle_steps_per_s"] > 0
+
+
+def test_version_and_help():
+    r = run(["--version"])
+    assert r.returncode == 0 and r.stdout.startswith("pfwheel v")
+    for sub in ("run", "bench", "identify", "diagnose"):
+        h = run([sub, "--help"])
+        assert h.returncode == 0 and "Usage" in h.stdout, sub
