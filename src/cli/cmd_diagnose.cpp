@@ -177,6 +177,51 @@ void print_text(const diagnose::Diagnosis& d) {
 
 }  // namespace
 
+// `pfwheel identify --model NAME`: one extended model fitted to each record
+// on its own (the whole window), its parameters printed. Declared in
+// cmd_identify.cpp, which owns the option.
+int identify_model(const std::vector<std::string>& records, const std::string& model,
+                   const std::optional<double>& mass_kg, double window_s, bool as_json) {
+  diagnose::DiagnoseOptions opt;
+  opt.ident.window_s = window_s;
+  opt.ident.mass_kg = mass_kg;
+  opt.ident.method = ident::Method::timefit;
+  opt.validate();
+  if (model != "lsdof" && !diagnose::is_candidate(model))
+    throw InputError("", "--model", model,
+                     "must be lsdof, rotation_locked, stiffness_nonlinearity, dry_friction, contact_loss or "
+                     "second_mode");
+  std::vector<std::pair<std::string, diagnose::ModelFit>> fits;
+  for (const auto& path : records) {
+    const auto rec = read_record_any(path);
+    fits.emplace_back(rec.source_file, diagnose::fit_model(rec, model, opt));
+  }
+  if (as_json) {
+    json out{{"model", model}, {"records", json::array()}};
+    for (const auto& [file, f] : fits) {
+      json m{{"name", f.name},
+             {"parameters", params_json(f.parameters)},
+             {"residual_rms_mps2", f.residual.rms_mps2},
+             {"ljung_box_p", f.residual.ljung_box_p},
+             {"aicc", f.aicc},
+             {"impact_shift_samples", f.impact_shift},
+             {"converged", f.converged},
+             {"plausible", f.plausible}};
+      if (!f.signature_name.empty()) m["signature"] = {{"name", f.signature_name}, {"value", f.signature_value}};
+      if (!f.note.empty()) m["note"] = f.note;
+      out["records"].push_back(json{{"file", file}, {"model", m}});
+    }
+    std::cout << out.dump(2) << "\n";
+  } else {
+    for (const auto& [file, f] : fits) {
+      std::printf("%s: model %s, residual rms %.4g m/s^2%s\n", file.c_str(), f.name.c_str(), f.residual.rms_mps2,
+                  f.plausible ? "" : ("  (" + f.note + ")").c_str());
+      for (const auto& [k, v] : f.parameters) std::printf("  %-30s %.6g\n", k.c_str(), v);
+    }
+  }
+  return kExitOk;
+}
+
 void register_diagnose(CLI::App& app, int& exit_code) {
   auto* sub = app.add_subcommand("diagnose",
                                  "Diagnose drop records: what the LSDOF model misses, which candidate effect explains "

@@ -18,6 +18,9 @@
 #include "io/record_h5.hpp"
 
 namespace pfw::cli {
+// cmd_diagnose.cpp: `--model NAME` fits an extended model of the diagnosis stage.
+int identify_model(const std::vector<std::string>& records, const std::string& model,
+                   const std::optional<double>& mass_kg, double window_s, bool as_json);
 namespace {
 
 using nlohmann::json;
@@ -143,6 +146,7 @@ void register_identify(CLI::App& app, int& exit_code) {
     std::string method = "pia";
     double window_s = 2.0;
     bool json = false;
+    std::string model;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("RECORD", args->records,
@@ -153,7 +157,14 @@ void register_identify(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"pia", "timefit"}));
   sub->add_option("--window", args->window_s, "analysis window after impact, s (default 2)");
   sub->add_flag("--json", args->json, "print one JSON object");
+  sub->add_option("--model", args->model,
+                  "fit an extended model of the diagnosis stage instead (docs/diagnosis.md): lsdof, rotation_locked, "
+                  "stiffness_nonlinearity, dry_friction, contact_loss, second_mode");
   sub->callback([args, &exit_code] {
+    if (!args->model.empty()) {
+      exit_code = identify_model(args->records, args->model, args->mass_kg, args->window_s, args->json);
+      return;
+    }
     ident::IdentOptions opt;
     opt.method = *ident::parse_method(args->method);
     opt.window_s = args->window_s;

@@ -112,9 +112,12 @@ ResidualStats residual_stats(const Segment& seg, const std::vector<double>& res,
   st.heldout_rms_mps2 = seg.heldout.empty() ? 0.0 : std::sqrt(sse_ho / double(seg.heldout.size()));
   const std::vector<double> w(res.begin() + std::ptrdiff_t(seg.n_pre),
                               res.begin() + std::ptrdiff_t(seg.n_pre + seg.n_window));
-  // Decimate to the filter's bandwidth: the filtered residual of white noise
-  // is correlated over ~fs / (2 fc) samples; every D-th sample is close to white.
-  const int D = std::max(1, int(std::floor(seg.fs_hz / (2.0 * opt.ident.cutoff_hz))));
+  // Decimate to the filter's bandwidth: white noise through a low-pass at fc
+  // has the autocorrelation sinc(2 fc tau), zero at tau = k / (2 fc), so every
+  // D-th sample, D = round(fs / (2 fc)) (9 at 500 Hz and 28 Hz), is close to
+  // white. D = 8 (the floor) left lag correlations of ~0.11, which made the
+  // test reject 7 % of clean records at 1e-3.
+  const int D = std::max(1, int(std::lround(seg.fs_hz / (2.0 * opt.ident.cutoff_hz))));
   std::vector<double> dec;
   for (std::size_t i = 0; i < w.size(); i += std::size_t(D)) dec.push_back(w[i]);
   const auto lb = ljung_box(dec, opt.ljung_box_lags);
@@ -181,7 +184,7 @@ Segment shifted(const Segment& s, int d) {
 
 // LM from each start; the lowest fitted SSE wins. With `refine`, a fit that
 // is significant against the baseline is refitted with the impact 1-2 samples
-// either side: timefit chose the impact sample with the LSDOF model, and an
+// either side (up to 3): timefit chose the impact sample with the LSDOF model, and an
 // unmodelled effect pulls that choice (a second mode moved it by one sample
 // in a noiseless record, leaving 0.2 m/s^2 of misfit at the kink).
 Fitted fit_best(const SegmentModel& model, const std::vector<Eigen::VectorXd>& starts, const std::string& name,
@@ -206,7 +209,7 @@ Fitted fit_best(const SegmentModel& model, const std::vector<Eigen::VectorXd>& s
   const double T = refine->n_eff * std::log(refine->sse0 / std::max(f.fit.sse_fit, 1e-300));
   if (!(chi2_sf_local(T, refine->extra) < refine->alpha)) return f;
   const Segment& s = model.segment();
-  for (int d : {-2, -1, 1, 2}) {
+  for (int d : {-1, 1, -2, 2, -3, 3}) {
     // Keep at least the fitted pre-impact samples before the moved impact.
     if (long(s.n_pre) + d <= long(s.n_fall) + 1) continue;
     const Segment s2 = shifted(s, d);
@@ -422,28 +425,55 @@ Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const 
     }
     case OdeModel::Kind::contact: {
       name = "contact_loss";
-      const double g = s.gravity_mps2;
-      p0 << b[0], b[1], x0, v0, b[4], g;
-      starts.push_back(p0);
-      // The physical start: touch-down (x0 = g / wn^2 above equilibrium) at
-      // the free-fall speed g t_fall; best of a coarse (fn, zeta) grid.
+      const double g = s.gravity_mps2, vfall = -g * pr.fall_time_s;
+      Eigen::VectorXd q0(5);
+      q0 << b[0], b[1], vfall, b[4], g;
+      starts.push_back(q0);
+      // Touch-down at the free-fall speed g t_fall; a bouncing record
+      // misleads the baseline's fn, so a grid over absolute frequencies:
+      // 48 log-spaced 1.5-25 Hz (6 % steps) by 7 damping ratios, scored on
+      // the first 0.5 s (the first bounces; later ones only add roughness).
+      Segment early = s;
+      early.mask.clear();
+      for (auto i : s.mask)
+        if (i < s.n_pre + std::size_t(std::lround(0.5 / s.dt_s))) early.mask.push_back(i);
+      const OdeModel me(early, kind, x_ref, v_ref);
       std::vector<std::pair<double, Eigen::VectorXd>> grid;
-      // A bouncing record misleads the baseline's fn, so the grid is over
-      // absolute frequencies: 20 log-spaced 1.5-25 Hz (15 % steps).
-      for (int jf = 0; jf < 20; ++jf)
+      for (int jf = 0; jf < 48; ++jf)
         for (double z : {0.03, 0.06, 0.1, 0.15, 0.2, 0.3, 0.45}) {
-          const double fn = 1.5 * std::pow(25.0 / 1.5, jf / 19.0);
-          const double w = kTwoPi * fn;
-          Eigen::VectorXd q(6);
-          q << fn, z, g / (w * w), -g * pr.fall_time_s, 0.0, g;
-          grid.emplace_back(ident::sum_squares(m, q), q);
+          Eigen::VectorXd q(5);
+          q << 1.5 * std::pow(25.0 / 1.5, jf / 47.0), z, vfall, 0.0, g;
+          grid.emplace_back(ident::sum_squares(me, q), q);
         }
       std::sort(grid.begin(), grid.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
       for (std::size_t i = 0; i < 3 && i < grid.size(); ++i) starts.push_back(grid[i].second);
       break;
     }
   }
-  Refine r{base.fit.sse_fit, base.fit.n_eff, extra_params(name), opt.alpha,
+  if (kind == OdeModel::Kind::contact) {
+    // A bouncing record's sum of squares is rough in (fn, zeta, v0): every
+    // bounce's timing depends on all earlier ones. Continuation: fit the
+    // first 0.3 s, then 0.8 s, from the grid's starts, then the whole window.
+    std::vector<Eigen::VectorXd> cont(starts.begin() + 1, starts.end());
+    for (double span_s : {0.3, 0.8}) {
+      Segment part = s;
+      const auto end = s.n_pre + std::size_t(std::lround(span_s / s.dt_s));
+      part.mask.clear();
+      for (auto i : s.mask)
+        if (i < end) part.mask.push_back(i);
+      OdeModel mp(part, kind, x_ref, v_ref);
+      ident::LmOptions lm;
+      lm.max_iterations = 40;
+      for (auto& st : cont) st = ident::lm_fit(mp, st, lm).p;
+    }
+    // The direct starts stay too: continuation helps a long bounce sequence
+    // and can lose a short one (seed 7 of the contact_loss draws).
+    starts.insert(starts.end(), cont.begin(), cont.end());
+  }
+  // contact_loss fixes x0 at the touch-down, so it cannot absorb an impact
+  // sample chosen by the baseline one or two samples off: its impact is
+  // always searched (alpha 2 passes every fit), the others only when significant.
+  Refine r{base.fit.sse_fit, base.fit.n_eff, extra_params(name), kind == OdeModel::Kind::contact ? 2.0 : opt.alpha,
            [kind, x_ref, v_ref](const Segment& sg) { return std::make_unique<OdeModel>(sg, kind, x_ref, v_ref); }};
   Fitted f = fit_best(m, starts, name, opt, &r);
   const auto& p = f.p;
@@ -471,7 +501,7 @@ Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const 
       m.signal(p, sig);
       int flight = 0;
       for (std::size_t i = s.n_pre; i < s.n_pre + s.n_window; ++i)
-        if (std::abs(sig[i] - p[4] + p[5]) < 1e-9 * p[5]) ++flight;
+        if (std::abs(sig[i] - p[3] + p[4]) < 1e-9 * p[4]) ++flight;
       f.fit.signature_name = "flight_fraction";  // share of the window in free flight
       f.fit.signature_value = double(flight) / double(s.n_window);
       f.fit.parameters.emplace_back("flight_fraction", f.fit.signature_value);
@@ -481,7 +511,7 @@ Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const 
       if (flight == 0) {
         f.fit.plausible = false;
         f.fit.note = "the fitted model never leaves the pad";
-      } else if (std::abs(p[5] / fall - 1.0) > 0.25) {
+      } else if (std::abs(p[4] / fall - 1.0) > 0.25) {
         f.fit.plausible = false;
         f.fit.note = "the flight level differs from the record's free fall by more than 25 %";
       }

@@ -123,9 +123,15 @@ void SecondModeModel::signal(const Eigen::VectorXd& p, std::vector<double>& out)
 std::vector<std::string> OdeModel::param_names() const {
   if (kind_ == Kind::stiffness)
     return {"fn_hz", "zeta", "x0_m", "v0_mps", "offset_mps2", "quadratic_coef", "cubic_coef"};
-  return {"fn_hz", "zeta", "x0_m", "v0_mps", "offset_mps2", kind_ == Kind::friction ? "friction_mps2" : "release_mps2"};
+  if (kind_ == Kind::contact) return {"fn_hz", "zeta", "v0_mps", "offset_mps2", "release_mps2"};
+  return {"fn_hz", "zeta", "x0_m", "v0_mps", "offset_mps2", "friction_mps2"};
 }
 Eigen::VectorXd OdeModel::lower_bounds() const {
+  if (kind_ == Kind::contact) {
+    Eigen::VectorXd lo(5);
+    lo << 0.3, 0.0, -kInf, -kInf, 0.1 * seg_.gravity_mps2;
+    return lo;
+  }
   Eigen::VectorXd lo(kind_ == Kind::stiffness ? 7 : 6);
   lo.head(5) << 0.3, 0.0, -kInf, -kInf, -kInf;
   // Polynomial coefficients within +-2 at the reference amplitude: beyond that
@@ -135,6 +141,11 @@ Eigen::VectorXd OdeModel::lower_bounds() const {
   return lo;
 }
 Eigen::VectorXd OdeModel::upper_bounds() const {
+  if (kind_ == Kind::contact) {
+    Eigen::VectorXd hi(5);
+    hi << 0.45 * seg_.fs_hz, 0.999, kInf, kInf, kInf;
+    return hi;
+  }
   Eigen::VectorXd hi(kind_ == Kind::stiffness ? 7 : 6);
   hi.head(5) << 0.45 * seg_.fs_hz, 0.999, kInf, kInf, kInf;
   if (kind_ == Kind::stiffness) hi.tail(2) << 2.0, 2.0;
@@ -142,11 +153,32 @@ Eigen::VectorXd OdeModel::upper_bounds() const {
   return hi;
 }
 Eigen::VectorXd OdeModel::typical_scale() const {
+  if (kind_ == Kind::contact) {
+    Eigen::VectorXd s(5);
+    s << 1.0, 0.01, 0.1 * v_ref_, 0.1, 0.1;
+    return s;
+  }
   Eigen::VectorXd s(kind_ == Kind::stiffness ? 7 : 6);
   s.head(5) << 1.0, 0.01, 0.1 * x_ref_, 0.1 * v_ref_, 0.1;
   if (kind_ == Kind::stiffness) s.tail(2) << 0.01, 0.01;
   else s[5] = 0.1;
   return s;
+}
+
+void OdeModel::initial(const Eigen::VectorXd& p, double& x, double& v, double& offset) const {
+  if (kind_ == Kind::contact) {
+    // The impact is the touch-down: the spring is unloaded, x0 = g_r / wn^2
+    // above the equilibrium; fixing it (not fitting x0) keeps the bounce
+    // sequence tied to the physics and the sum of squares far less rough.
+    const double wn = kTwoPi * p[0];
+    x = p[4] / (wn * wn);
+    v = p[2];
+    offset = p[3];
+    return;
+  }
+  x = p[2];
+  v = p[3];
+  offset = p[4];
 }
 
 double OdeModel::accel(const Eigen::VectorXd& p, double x, double v) const {
@@ -162,7 +194,7 @@ double OdeModel::accel(const Eigen::VectorXd& p, double x, double v) const {
       return -wn2 * x - c * v - p[5] * v / std::sqrt(v * v + e * e);
     }
     case Kind::contact: {
-      const double gr = p[5];
+      const double gr = p[4];
       if (x >= gr / wn2) return -gr;  // above the touch-down point: free flight
       return std::max(-gr, -wn2 * x - c * v);  // the pad pushes, never pulls
     }
@@ -173,10 +205,11 @@ double OdeModel::accel(const Eigen::VectorXd& p, double x, double v) const {
 void OdeModel::signal(const Eigen::VectorXd& p, std::vector<double>& out) const {
   const std::size_t n = seg_.raw.size();
   fill_pre(out);
-  double x = p[2], v = p[3];
+  double x = 0, v = 0, off = 0;
+  initial(p, x, v, off);
   const double h = seg_.dt_s / kSubsteps;
   for (std::size_t i = seg_.n_pre; i < n; ++i) {
-    out[i] = accel(p, x, v) + p[4];
+    out[i] = accel(p, x, v) + off;
     for (int k = 0; k < kSubsteps; ++k) {
       const double a1 = accel(p, x, v);
       const double x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
@@ -193,7 +226,8 @@ void OdeModel::signal(const Eigen::VectorXd& p, std::vector<double>& out) const 
 
 double OdeModel::stop_time_s(const Eigen::VectorXd& p) const {
   const std::size_t n = seg_.raw.size();
-  double x = p[2], v = p[3], last_moving = 0.0;
+  double x = 0, v = 0, off = 0, last_moving = 0.0;
+  initial(p, x, v, off);
   const double h = seg_.dt_s / kSubsteps;
   for (std::size_t i = seg_.n_pre; i < std::min(n, seg_.n_pre + seg_.n_window); ++i) {
     if (std::abs(v) > 0.01 * v_ref_) last_moving = double(i - seg_.n_pre) * seg_.dt_s;

@@ -105,7 +105,9 @@ public:
 //              (hardening c > 0, softening c < 0) term     (quadratic_coef, cubic_coef)
 //   friction:  -a_f v / sqrt(v^2 + v_eps^2), a_f = friction_n / m   (friction_mps2)
 //   contact:   x'' = max(-g_r, -wn^2 x - 2 zeta wn v) while x < g_r / wn^2
-//              (in contact), -g_r otherwise (free flight)      (release_mps2)
+//              (in contact), -g_r otherwise (free flight)      (release_mps2);
+//              params fn_hz, zeta, v0_mps, offset_mps2, release_mps2: the
+//              impact is the touch-down, x0 = g_r / wn^2 (not fitted)
 class OdeModel : public SegmentModel {
 public:
   enum class Kind { stiffness, friction, contact };
@@ -120,6 +122,9 @@ public:
   // for good), or -1 if it does not within the segment (friction).
   double stop_time_s(const Eigen::VectorXd& p) const;
   Kind kind() const { return kind_; }
+
+  // State at impact and the sensor offset from the parameters.
+  void initial(const Eigen::VectorXd& p, double& x, double& v, double& offset) const;
 
 private:
   double accel(const Eigen::VectorXd& p, double x, double v) const;

@@ -66,7 +66,8 @@ TEST(DiagnoseGenerator, EffectsShowTheirOwnPhysics) {
   EXPECT_GT(cl.flight_samples, 5);  // the wheel leaves the pad
   double lo = 1e9;
   for (double a : cl.record.accel_mps2) lo = std::min(lo, a);
-  EXPECT_GT(lo, -9.81 - 1.5);  // no tension: never below -g beyond the noise and the engine lines
+  // No tension: never below -g beyond the engine lines (3 m/s^2) and 4 sigma of noise (0.8 m/s^2).
+  EXPECT_GT(lo, -9.81 - 3.8);
   auto fs = test::draw(test::Effect::dry_friction, 2);
   fs.friction_mps2 = 2.0;
   const auto fr = test::make_effect_drop(fs);
