@@ -13,10 +13,7 @@ namespace pfw {
 namespace {
 constexpr std::size_t kPairBlockParticles = 256;  // fixed block sizes: reductions in
 constexpr std::size_t kParticleBlock = 1024;  // block order are thread-count independent
-// Below this many items a loop runs on one thread: waking a team costs more
-// than the work (and much more on a loaded machine). Results are unchanged,
-// since the blocks, not the threads, fix the order of every sum.
-constexpr std::size_t kParallelMin = 2048;
+constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
 
 std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
 
@@ -245,7 +242,7 @@ void Simulation::pair_forces() {
   pair_sum_force_.resize(n);
   pair_sum_torque_.resize(n);
   const double dt = p_.step_s;
-#pragma omp parallel for schedule(dynamic, 1) if (pairs_.size() >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);

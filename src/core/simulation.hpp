@@ -43,6 +43,11 @@ struct SimulationParams {
 
 class Simulation {
 public:
+  // Below this many particles the loops run on one thread: waking a team
+  // costs more than the work (and much more on a loaded machine). Results
+  // are unchanged, since the blocks, not the threads, fix every sum's order.
+  static constexpr std::size_t kParallelMinParticles = 2048;
+
   Simulation(Particles particles, std::vector<Wall> walls, MaterialTable materials,
              SimulationParams params);
 

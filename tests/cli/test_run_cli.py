@@ -61,12 +61,18 @@ def test_run_writes_the_documented_outputs(tmp_path):
     assert "<Xdmf" in (out / "run.xdmf").read_text()
 
 
+# A drum big enough for 3,000 spheres: above the 2,048 particles below which
+# the core's loops run on one thread (Simulation::kParallelMinParticles).
+BIGGER = ["--set", "walls[0].radius_m=0.2", "--set", "walls[1].disc_radius_m=0.2",
+          "--set", "walls[2].disc_radius_m=0.2", "--set", "particles.count=3000"]
+
+
 def test_same_run_is_bitwise_identical_at_one_and_two_threads(tmp_path):
     finals = []
     for threads in ("1", "2", "2"):
         out = tmp_path / ("t" + threads + str(len(finals)))
         r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", threads,
-                 "--set", "time.duration_s=0.01"])
+                 "--set", "time.duration_s=0.01"] + BIGGER)
         assert r.returncode == 0, r.stderr
         finals.append(last_snapshot(out / "run.h5"))
     for other in finals[1:]:

@@ -27,7 +27,7 @@ SceneConfig drum(int count) {
   c.particles.initial_solid_body_rotation = false;
   WallConfig cyl;
   cyl.name = "drum"; cyl.kind = WallKind::cylinder; cyl.material = "pp";
-  cyl.axis = {0, 0, 1}; cyl.radius_m = 0.15; cyl.length_m = 0.1; cyl.motion.rpm = 60;
+  cyl.axis = {0, 0, 1}; cyl.radius_m = 0.2; cyl.length_m = 0.1; cyl.motion.rpm = 60;
   c.walls.push_back(cyl);
   for (double side : {-1.0, 1.0}) {
     WallConfig end;
@@ -36,7 +36,7 @@ SceneConfig drum(int count) {
     end.material = "pp";
     end.point_m = {0, 0, 0.05 * side};
     end.normal = {0, 0, -side};
-    end.disc_radius_m = 0.15;
+    end.disc_radius_m = 0.2;
     end.motion.rpm = 60;
     c.walls.push_back(end);
   }
@@ -63,8 +63,11 @@ std::uint64_t state_hash(const Particles& p) {
 
 std::uint64_t run(int threads) {
   omp_set_num_threads(threads);
-  BuiltScene b = build_scene(drum(1500), {}, nullptr);
-  b.sim->advance(1500);  // includes many rebuilds and re-sorts
+  // Above the size at which the loops go parallel, or the test proves nothing.
+  constexpr int kCount = 3000;
+  static_assert(kCount >= static_cast<int>(Simulation::kParallelMinParticles));
+  BuiltScene b = build_scene(drum(kCount), {}, nullptr);
+  b.sim->advance(1000);  // includes many rebuilds and re-sorts
   EXPECT_GT(b.sim->neighbour_builds(), 5);
   return state_hash(b.sim->particles());
 }
