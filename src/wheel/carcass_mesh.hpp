@@ -1,0 +1,49 @@
+#pragma once
+// The carcass as a ring mesh: a closed surface of revolution about the axle
+// (z axis, through the origin) between the two beads, made of nodes, links
+// and triangles. Its meridian (the cross-section through the axle) is the
+// circular arc from one bead out to the tread and back to the other bead, the
+// shape of the carcass pressed outward by a spinning charge. Links are at
+// their rest length in this shape: the chainmail is taut there, and slack in
+// any shape that shortens them.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "pfw/kernels/vec3.hpp"
+
+namespace pfw::wheel {
+
+struct CarcassGeometry {
+  // 24 in outer diameter, the nominal iRings size (brief; thesis abstract).
+  double outer_radius_m = 0.3048;
+  // A 10 in rim, as on the 23 in ATV tyre the wheel was built to match (brief).
+  double rim_radius_m = 0.127;
+  // Half the bead-to-bead distance. ASSUMED: 4 in (8 in between beads), a
+  // common rim width for 10 in ATV rims; the thesis gives no bead position,
+  // only a 10-11 in ground width. To be replaced by a measured value.
+  double bead_half_width_m = 0.1016;
+  int segments_around = 64;    // circumferential divisions
+  int segments_meridian = 24;  // divisions from bead to bead
+};
+
+struct CarcassMesh {
+  std::vector<k::Vec3> nodes_m;
+  std::vector<std::uint8_t> on_bead;            // 1 for the nodes clamped to the rim
+  std::vector<std::array<std::uint32_t, 2>> links;
+  std::vector<double> link_rest_m;
+  std::vector<std::array<std::uint32_t, 3>> triangles;  // normals point out of the tyre
+  // The meridian arc: centre radius r_c (in the wheel plane z = 0), radius
+  // rho, half angle phi_max (bead at phi = +-phi_max, tread at 0).
+  double arc_centre_radius_m = 0, arc_radius_m = 0, arc_half_angle_rad = 0;
+  double developed_width_m() const { return 2.0 * arc_radius_m * arc_half_angle_rad; }
+  std::uint32_t node(int meridian, int around, int n_around) const {
+    return static_cast<std::uint32_t>(meridian * n_around + around);
+  }
+};
+
+// Throws std::invalid_argument for a geometry with no carcass (outer radius
+// not above the rim, no bead width) or too few segments.
+CarcassMesh make_carcass_mesh(const CarcassGeometry& g);
+
+}  // namespace pfw::wheel

@@ -1,0 +1,85 @@
+// The carcass ring mesh: its shape, its closure between the beads, and the
+// orientation of its triangles.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "wheel/carcass_mesh.hpp"
+
+namespace pfw::wheel {
+namespace {
+
+TEST(CarcassMesh, ShapeMatchesItsSurfaceOfRevolution) {
+  const CarcassGeometry g;
+  const CarcassMesh m = make_carcass_mesh(g);
+  const double rc = m.arc_centre_radius_m, rho = m.arc_radius_m, phi = m.arc_half_angle_rad;
+  // The arc passes through both beads and the tread.
+  EXPECT_NEAR(rc + rho, g.outer_radius_m, 1e-12);
+  EXPECT_NEAR(rc + rho * std::cos(phi), g.rim_radius_m, 1e-12);
+  EXPECT_NEAR(rho * std::sin(phi), g.bead_half_width_m, 1e-12);
+  // Links along one meridian are the arc's chords: 24 of 2 rho sin(dphi / 2).
+  double meridian = 0.0;
+  for (std::size_t l = 0; l < m.links.size(); ++l) {
+    const auto& [a, b] = m.links[l];
+    if (a % static_cast<std::uint32_t>(g.segments_around) == 0 && b == a + static_cast<std::uint32_t>(g.segments_around))
+      meridian += m.link_rest_m[l];
+  }
+  const double dphi = 2.0 * phi / g.segments_meridian;
+  EXPECT_NEAR(meridian, g.segments_meridian * 2.0 * rho * std::sin(0.5 * dphi), 1e-12);
+  // ... which fall short of the developed width by dphi^2 / 24 (1.3e-3 here).
+  EXPECT_NEAR(meridian / m.developed_width_m(), 1.0 - dphi * dphi / 24.0, 1e-5);
+  // Area against Pappus: A = 2 pi integral r ds = 4 pi rho (rc phi + rho sin phi).
+  // Flat triangles under-estimate it by the chord errors of both directions,
+  // (pi / 64)^2 / 6 + dphi^2 / 24, about 1.7e-3 (measured 2.8e-3: the
+  // triangles also cut the corners of the doubly curved surface); 5e-3 bounds it.
+  double area = 0.0;
+  for (const auto& t : m.triangles)
+    area += 0.5 * k::norm(k::cross(m.nodes_m[t[1]] - m.nodes_m[t[0]], m.nodes_m[t[2]] - m.nodes_m[t[0]]));
+  const double pappus = 4.0 * M_PI * rho * (rc * phi + rho * std::sin(phi));
+  EXPECT_LT(area, pappus);
+  EXPECT_NEAR(area / pappus, 1.0, 5e-3);
+  std::printf("carcass area %.5f m^2, Pappus %.5f m^2, developed width %.4f m\n", area, pappus, m.developed_width_m());
+}
+
+TEST(CarcassMesh, ClosedBetweenTheBeadsAndOrientedOutward) {
+  const CarcassGeometry g;
+  const CarcassMesh m = make_carcass_mesh(g);
+  // Every edge is shared by two triangles except along the two bead circles.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (const auto& t : m.triangles)
+    for (int e = 0; e < 3; ++e) {
+      std::uint32_t a = t[static_cast<std::size_t>(e)], b = t[static_cast<std::size_t>((e + 1) % 3)];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  int boundary = 0;
+  for (const auto& [edge, n] : uses) {
+    ASSERT_LE(n, 2);
+    if (n == 1) {
+      ++boundary;
+      EXPECT_TRUE(m.on_bead[edge.first] && m.on_bead[edge.second]);
+    }
+  }
+  EXPECT_EQ(boundary, 2 * g.segments_around);
+  // An annulus: V - E + F = 0.
+  const long v = static_cast<long>(m.nodes_m.size()), e = static_cast<long>(uses.size()),
+             f = static_cast<long>(m.triangles.size());
+  EXPECT_EQ(v - e + f, 0);
+  // Normals point out of the tyre: away from the meridian arc's centre.
+  for (const auto& t : m.triangles) {
+    const k::Vec3 a = m.nodes_m[t[0]], b = m.nodes_m[t[1]], c = m.nodes_m[t[2]];
+    const k::Vec3 mid = (1.0 / 3.0) * (a + b + c);
+    const double r = std::hypot(mid.x, mid.y);
+    const k::Vec3 centre{mid.x / r * m.arc_centre_radius_m, mid.y / r * m.arc_centre_radius_m, 0.0};
+    EXPECT_GT(k::dot(k::cross(b - a, c - a), mid - centre), 0.0);
+  }
+}
+
+TEST(CarcassMesh, RefusesAGeometryWithNoCarcass) {
+  CarcassGeometry g;
+  g.outer_radius_m = g.rim_radius_m;
+  EXPECT_THROW(make_carcass_mesh(g), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pfw::wheel
