@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wheel/chainmail.hpp"
+
 namespace pfw::wheel {
 
 CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
@@ -49,6 +51,22 @@ CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
       }
     }
   return m;
+}
+
+ChainmailNet make_chainmail(const CarcassMesh& mesh, double areal_density_kg_per_m2,
+                            double link_stiffness_n_per_m, double link_damping_ns_per_m) {
+  if (!(areal_density_kg_per_m2 > 0.0)) throw std::invalid_argument("chainmail areal density must be positive");
+  std::vector<double> mass(mesh.nodes_m.size(), 0.0);
+  for (const auto& t : mesh.triangles) {
+    const k::Vec3 a = mesh.nodes_m[t[0]], b = mesh.nodes_m[t[1]], c = mesh.nodes_m[t[2]];
+    const double third = areal_density_kg_per_m2 * 0.5 * k::norm(k::cross(b - a, c - a)) / 3.0;
+    for (std::uint32_t v : t) mass[v] += third;
+  }
+  ChainmailNet net;
+  for (std::size_t i = 0; i < mesh.nodes_m.size(); ++i) net.add_node(mesh.nodes_m[i], mass[i], mesh.on_bead[i] != 0);
+  for (std::size_t l = 0; l < mesh.links.size(); ++l) net.add_link(mesh.links[l][0], mesh.links[l][1], mesh.link_rest_m[l]);
+  net.set_link_law(link_stiffness_n_per_m, link_damping_ns_per_m);
+  return net;
 }
 
 }  // namespace pfw::wheel

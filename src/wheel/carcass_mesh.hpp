@@ -42,6 +42,15 @@ struct CarcassMesh {
   }
 };
 
+class ChainmailNet;
+
+// The chainmail net of a carcass mesh: each node carries the mass of a third
+// of its triangles' area at the given areal density; bead nodes are fixed
+// (clamped to the rim); every mesh link becomes a tension-only link at its
+// rest length with the given law.
+ChainmailNet make_chainmail(const CarcassMesh& mesh, double areal_density_kg_per_m2,
+                            double link_stiffness_n_per_m, double link_damping_ns_per_m);
+
 // Throws std::invalid_argument for a geometry with no carcass (outer radius
 // not above the rim, no bead width) or too few segments.
 CarcassMesh make_carcass_mesh(const CarcassGeometry& g);

@@ -79,6 +79,12 @@ void ChainmailNet::step(double dt_s, k::Vec3 gravity_mps2) {
   dissipated_j_ += 0.5 * (p_before + damping_power_w_) * dt_s;  // trapezoid over the step
 }
 
+double ChainmailNet::total_mass_kg() const {
+  double m = 0.0;
+  for (double x : mass_) m += x;
+  return m;
+}
+
 double ChainmailNet::kinetic_energy_j() const {
   double e = 0.0;
   for (std::size_t i = 0; i < x_.size(); ++i) e += 0.5 * mass_[i] * k::norm2(v_[i]);

@@ -41,6 +41,7 @@ public:
   // Tension of each link at the last force evaluation, N (never negative).
   const std::vector<double>& tensions() const { return tension_; }
   double kinetic_energy_j() const;
+  double total_mass_kg() const;
   double elastic_energy_j() const { return elastic_j_; }
   double dissipated_j() const { return dissipated_j_; }
   void set_external_force(std::uint32_t node, k::Vec3 f_n) { ext_[node] = f_n; forces_ready_ = false; }

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "wheel/carcass_mesh.hpp"
+#include "wheel/chainmail.hpp"
 
 namespace pfw::wheel {
 namespace {
@@ -73,6 +74,46 @@ TEST(CarcassMesh, ClosedBetweenTheBeadsAndOrientedOutward) {
     const k::Vec3 centre{mid.x / r * m.arc_centre_radius_m, mid.y / r * m.arc_centre_radius_m, 0.0};
     EXPECT_GT(k::dot(k::cross(b - a, c - a), mid - centre), 0.0);
   }
+}
+
+TEST(CarcassMesh, ChainmailCarcassSagsAtRestWithoutPushing) {
+  // The carcass alone at 0 rpm: with no charge to hold it out, the limp
+  // chainmail sags under its own weight; its mass is the areal density times
+  // the area, and no link ever pushes while it falls.
+  const CarcassGeometry g;
+  const CarcassMesh m = make_carcass_mesh(g);
+  const double rho_a = 5.0;  // kg/m^2: a stand-in value for the net, not the wheel's
+  ChainmailNet net = make_chainmail(m, rho_a, 2e5, 1.0);
+  double area = 0.0;
+  for (const auto& t : m.triangles)
+    area += 0.5 * k::norm(k::cross(m.nodes_m[t[1]] - m.nodes_m[t[0]], m.nodes_m[t[2]] - m.nodes_m[t[0]]));
+  EXPECT_NEAR(net.total_mass_kg(), rho_a * area, 1e-12 * rho_a * area);
+  const double dt = 0.2 * net.stable_step_s();
+  double lowest_start = 0.0;
+  for (const k::Vec3& p : net.positions()) lowest_start = std::min(lowest_start, p.y);
+  for (int it = 0; it < 20000; ++it) {
+    net.step(dt, {0.0, -9.81, 0.0});
+    for (std::size_t l = 0; l < net.links().size(); ++l) {
+      const auto& L = net.links()[l];
+      const double len = k::norm(net.positions()[L.b] - net.positions()[L.a]);
+      ASSERT_GE(net.tensions()[l], 0.0);
+      if (len < L.rest_length_m) {
+        ASSERT_EQ(net.tensions()[l], 0.0);
+      }
+    }
+  }
+  // (The net has no contact with the rim yet: its upper half falls through
+  // it. That contact comes with the wheel.) The bottom hangs below
+  // the inflated tread (the thesis: "at rest it sags"), but no deeper than an
+  // inextensible meridian chain of the developed width W hanging straight
+  // down between the beads could reach: rim radius + sqrt((W/2)^2 - b^2)
+  // (5 mm for the links' stretch, k = 2e5 N/m against newtons of weight).
+  double lowest = 0.0;
+  for (const k::Vec3& p : net.positions()) lowest = std::min(lowest, p.y);
+  const double w2 = 0.5 * m.developed_width_m(), b = g.bead_half_width_m;
+  EXPECT_LT(lowest, lowest_start);
+  EXPECT_GT(lowest, -(g.rim_radius_m + std::sqrt(w2 * w2 - b * b)) - 0.005);
+  std::printf("carcass at rest: bottom %.4f m (inflated radius %.4f m)\n", lowest, g.outer_radius_m);
 }
 
 TEST(CarcassMesh, RefusesAGeometryWithNoCarcass) {
