@@ -348,7 +348,49 @@ Fitted fit_rotation(const Segment& s, const Fitted& base, const DiagnoseOptions&
     const Eigen::VectorXd bc = project(s, {c, sn}, y);
     Eigen::VectorXd p0(7);
     p0 << base.p, bc[0], bc[1];
-    Fitted f = fit_best(m, {p0}, "rotation_locked", opt);
+    std::vector<Eigen::VectorXd> starts{p0};
+    // A strong line can capture the baseline itself (timefit then reports
+    // the line as an undamped mode, zeta ~ 0, at k f_rot: the thesis's 131 rpm
+    // numbers). Where the baseline's fd sits within 5 % of this order's line,
+    // the mode is searched afresh with the line in the model: a grid over
+    // (fn, zeta) with both the mode's and the line's linear parts solved.
+    const double fd_base = base.p[0] * std::sqrt(1 - base.p[1] * base.p[1]);
+    if (std::abs(fd_base / (k * s.rotation_hz) - 1.0) < 0.05) {
+      std::vector<double> pre, one(s.raw.size(), 0.0);
+      m.fill_pre(pre);
+      for (std::size_t i = s.n_pre; i < s.raw.size(); ++i) {
+        pre[i] = 0.0;
+        one[i] = 1.0;
+      }
+      const auto pre_f = ident::sosfiltfilt(s.sos, pre);
+      std::vector<double> yt(s.raw.size());
+      for (std::size_t i = 0; i < yt.size(); ++i) yt[i] = s.filtered[i] - pre_f[i];
+      double best = std::numeric_limits<double>::infinity();
+      Eigen::VectorXd pb = p0;
+      for (int j = 0; j < 36; ++j) {
+        const double fn = std::exp(std::log(opt.max_line_hz) * j / 35.0);
+        if (std::abs(fn / (k * s.rotation_hz) - 1.0) < 0.1) continue;  // the line itself
+        for (double z : {0.01, 0.03, 0.1, 0.2, 0.3, 0.5}) {
+          const double wn = kTwoPi * fn, wd = wn * std::sqrt(1 - z * z);
+          std::vector<double> mc(s.raw.size(), 0.0), ms(s.raw.size(), 0.0);
+          for (std::size_t i = s.n_pre; i < s.raw.size(); ++i) {
+            const double t = double(i - s.n_pre) * s.dt_s;
+            mc[i] = std::exp(-z * wn * t) * std::cos(wd * t);
+            ms[i] = std::exp(-z * wn * t) * std::sin(wd * t);
+          }
+          const Eigen::VectorXd cf = project(s, {mc, ms, one, c, sn}, yt);
+          Eigen::VectorXd q(7);
+          q << fn, z, std::hypot(cf[0], cf[1]), std::atan2(-cf[1], cf[0]), cf[2], cf[3], cf[4];
+          const double sse = ident::sum_squares(m, q);
+          if (sse < best) {
+            best = sse;
+            pb = q;
+          }
+        }
+      }
+      starts.push_back(pb);
+    }
+    Fitted f = fit_best(m, starts, "rotation_locked", opt);
     sse_fit.push_back(f.fit.sse_fit);
     sse_ho.push_back(f.fit.sse_heldout);
     if (!have || f.fit.sse_fit < out.fit.sse_fit) {
@@ -602,9 +644,9 @@ Fitted fit_second_mode(const Segment& s, const Fitted& base, const DiagnoseOptio
   if (std::abs(fd2 / fd1 - 1.0) < 0.15) {
     f.fit.plausible = false;
     f.fit.note = "the two frequencies are less than 15 % apart";
-  } else if (f.p[6] * kTwoPi * f.p[5] * window_s < 0.22) {
+  } else if (std::min(f.p[6] * f.p[5], f.p[1] * f.p[0]) * kTwoPi * window_s < 0.22) {
     f.fit.plausible = false;
-    f.fit.note = "the second mode does not decay within the window (a persistent line)";
+    f.fit.note = "one of the two modes does not decay within the window (a persistent line)";
   }
   return f;
 }

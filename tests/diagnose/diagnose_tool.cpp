@@ -3,6 +3,8 @@
 //       N seeded draws per effect (all effects, or one); prints the named
 //       cause counts, detection and false-alarm rates with their binomial
 //       95 % lower/upper bounds, and gains; exit 1 if a claimed rate fails.
+//   pfw_diagnose_tool thesis OUTDIR
+//       the records and tables of docs/thesis_numbers.md
 //   pfw_diagnose_tool make OUT.csv EFFECT SEED [NOISE_SEED]
 //       one drawn record (NOISE_SEED: the same draw with other noise) (effect names as in the catalogue, or none,
 //       quadratic_damping).
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -162,6 +165,74 @@ int main(int argc, char** argv) {
                  spec.friction_mps2, spec.f2_hz, spec.zeta2, spec.mass_ratio, lo, hi, spec.cq_per_m,
                  gen.flight_samples, gen.stop_time_s);
     ident::write_record_csv(argv[2], gen.record);
+    return 0;
+  }
+  if (argc == 3 && std::string(argv[1]) == "thesis") {
+    // Synthetic records from Table 4-1 (configs/measured/rdt_parameters.csv):
+    // a purely linear wheel with each row's identified k, zeta and mass,
+    // through the thesis's own pipeline (PIA) and the diagnosis; then the
+    // 131 rpm case as a rotation-locked line at twice the 2.18 Hz rotation.
+    struct Row {
+      double fill, mass, rpm, k_kn, zeta, fd_hz;
+    };
+    const Row rows[] = {{80, 32.88, 0, 691.5, 0.92, 3.6386},    {80, 32.88, 44, 222.3, 0.8767, 3.8656},
+                        {80, 32.88, 87, 109.0, 0.6602, 3.2610}, {80, 32.88, 131, 21.70, 0.0346, 3.9859},
+                        {90, 34.55, 0, 762.2, 0.9156, 3.6292},  {90, 34.55, 44, 415.6, 0.8350, 4.0385},
+                        {90, 34.55, 87, 42.09, 0.7971, 3.3428}, {90, 34.55, 131, 21.72, 0.0269, 3.9859}};
+    const std::string dir = argv[2];
+    diagnose::DiagnoseOptions opt;
+    std::printf("| fill %% | rpm | linear wheel fn_hz | zeta (table) | PIA fd_hz | PIA zeta | table fd_hz | timefit fn_hz | timefit zeta | diagnosis | record |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const auto& r : rows) {
+      test::EffectSpec s;
+      s.fn_hz = std::sqrt(r.k_kn * 1e3 / r.mass) / (2 * std::numbers::pi);
+      s.zeta = r.zeta;
+      s.mass_kg = r.mass;
+      s.rpm = r.rpm;
+      s.seed = 1;
+      auto rec = test::make_effect_drop(s).record;
+      rec.metadata["fill_pct"] = std::to_string(int(r.fill));
+      char name[128];
+      std::snprintf(name, sizeof name, "%s/thesis_linear_%d_%d.csv", dir.c_str(), int(r.fill), int(r.rpm));
+      ident::write_record_csv(name, rec);
+      const auto id = ident::identify(rec, opt.ident);
+      const auto d = diagnose::diagnose({rec}, opt);
+      std::printf("| %g | %g | %.2f | %.4g | %.3f | %.4f | %.4g | %.3f | %.4f | %s | %s |\n", r.fill, r.rpm, s.fn_hz,
+                  r.zeta, id.pia.params.fd_hz, id.pia.params.zeta, r.fd_hz, id.timefit.params.fn_hz,
+                  id.timefit.params.zeta, d.named_cause.c_str(), name + dir.size() + 1);
+    }
+    // 131 rpm, 90 % fill: a moderately damped linear wheel (the thesis's
+    // ADAMS twin had fn 2 Hz) with the two carcass bulges rolled out at
+    // twice the rotation frequency, 2 x 131 / 60 = 4.37 Hz.
+    std::printf("\n| case | PIA fd_hz | PIA zeta | timefit fn_hz | timefit zeta | named cause | order | line_hz | line amplitude (m/s^2) | gain | record |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (double line : {2.0, 5.0, 10.0}) {
+      test::EffectSpec s;
+      s.effect = test::Effect::rotation_locked;
+      s.fn_hz = 2.0;
+      s.zeta = 0.2;
+      s.mass_kg = 34.55;
+      s.rpm = 131;
+      s.order = 2;
+      s.line_mps2 = line;
+      s.write_angle = true;
+      s.seed = 1;
+      auto rec = test::make_effect_drop(s).record;
+      char name[128];
+      std::snprintf(name, sizeof name, "%s/thesis_bulges_90_131_line%g.csv", dir.c_str(), line);
+      ident::write_record_csv(name, rec);
+      const auto id = ident::identify(rec, opt.ident);
+      const auto d = diagnose::diagnose({rec}, opt);
+      double order = 0, lhz = 0, amp = 0;
+      for (const auto& [k, v] : d.records[0].candidates[0].parameters) {
+        if (k == "order") order = v;
+        if (k == "line_hz") lhz = v;
+        if (k == "line_amplitude_mps2") amp = v;
+      }
+      std::printf("| fn 2 Hz, zeta 0.2 + line %g m/s^2 | %.3f | %.4f | %.3f | %.4f | %s | %g | %.3f | %.3g | %.3f | %s |\n", line,
+                  id.pia.params.fd_hz, id.pia.params.zeta, id.timefit.params.fn_hz, id.timefit.params.zeta,
+                  d.named_cause.c_str(), order, lhz, amp, d.gain, name + dir.size() + 1);
+    }
     return 0;
   }
   std::fprintf(stderr, "usage: pfw_diagnose_tool sweep N [FIRST_SEED] [EFFECT] | make OUT.csv EFFECT SEED [NOISE_SEED]\n");
