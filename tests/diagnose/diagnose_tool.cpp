@@ -201,11 +201,28 @@ int main(int argc, char** argv) {
                   r.zeta, id.pia.params.fd_hz, id.pia.params.zeta, r.fd_hz, id.timefit.params.fn_hz,
                   id.timefit.params.zeta, d.named_cause.c_str(), name + dir.size() + 1);
     }
+    // The same rows, the linear wheel built from the printed (fd, zeta)
+    // pair instead of k: fn = fd / sqrt(1 - zeta^2).
+    std::printf("\n| fill %% | rpm | linear wheel fn_hz (from fd, zeta) | zeta (table) | PIA fd_hz | PIA zeta | table fd_hz | diagnosis |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (const auto& r : rows) {
+      test::EffectSpec s;
+      s.fn_hz = r.fd_hz / std::sqrt(1 - r.zeta * r.zeta);
+      s.zeta = r.zeta;
+      s.mass_kg = r.mass;
+      s.rpm = r.rpm;
+      s.seed = 1;
+      auto rec = test::make_effect_drop(s).record;
+      const auto id = ident::identify(rec, opt.ident);
+      const auto d = diagnose::diagnose({rec}, opt);
+      std::printf("| %g | %g | %.2f | %.4g | %.3f | %.4f | %.4g | %s |\n", r.fill, r.rpm, s.fn_hz, r.zeta,
+                  id.pia.params.fd_hz, id.pia.params.zeta, r.fd_hz, d.named_cause.c_str());
+    }
     // 131 rpm, 90 % fill: a moderately damped linear wheel (the thesis's
     // ADAMS twin had fn 2 Hz) with the two carcass bulges rolled out at
     // twice the rotation frequency, 2 x 131 / 60 = 4.37 Hz.
-    std::printf("\n| case | PIA fd_hz | PIA zeta | timefit fn_hz | timefit zeta | named cause | order | line_hz | line amplitude (m/s^2) | gain | record |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("\n| case | PIA fd_hz | PIA zeta | timefit fn_hz | timefit zeta | named cause | order | line_hz | line amplitude (m/s^2) | mode fn_hz, zeta under the line | gain | record |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (double line : {2.0, 5.0, 10.0}) {
       test::EffectSpec s;
       s.effect = test::Effect::rotation_locked;
@@ -223,15 +240,17 @@ int main(int argc, char** argv) {
       ident::write_record_csv(name, rec);
       const auto id = ident::identify(rec, opt.ident);
       const auto d = diagnose::diagnose({rec}, opt);
-      double order = 0, lhz = 0, amp = 0;
+      double order = 0, lhz = 0, amp = 0, mfn = 0, mz = 0;
       for (const auto& [k, v] : d.records[0].candidates[0].parameters) {
         if (k == "order") order = v;
         if (k == "line_hz") lhz = v;
         if (k == "line_amplitude_mps2") amp = v;
+        if (k == "fn_hz") mfn = v;
+        if (k == "zeta") mz = v;
       }
-      std::printf("| fn 2 Hz, zeta 0.2 + line %g m/s^2 | %.3f | %.4f | %.3f | %.4f | %s | %g | %.3f | %.3g | %.3f | %s |\n", line,
-                  id.pia.params.fd_hz, id.pia.params.zeta, id.timefit.params.fn_hz, id.timefit.params.zeta,
-                  d.named_cause.c_str(), order, lhz, amp, d.gain, name + dir.size() + 1);
+      std::printf("| fn 2 Hz, zeta 0.2 + line %g m/s^2 | %.3f | %.4f | %.3f | %.4f | %s | %g | %.3f | %.3g | %.3f, %.3f | %.3f | %s |\n",
+                  line, id.pia.params.fd_hz, id.pia.params.zeta, id.timefit.params.fn_hz, id.timefit.params.zeta,
+                  d.named_cause.c_str(), order, lhz, amp, mfn, mz, d.gain, name + dir.size() + 1);
     }
     return 0;
   }
