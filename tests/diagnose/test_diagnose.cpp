@@ -77,11 +77,12 @@ TEST(DiagnoseGenerator, EffectsShowTheirOwnPhysics) {
 
 // ---- hidden effects ----
 
-// Default suite: 10 seeded draws per effect (seeds 1-10), 20 clean records.
-// The 95 % claim itself rests on the long sweep (pfw_diagnose_tool sweep,
-// label long, docs/diagnosis.md); here 9 of 10 must be named right: a rate
-// of 95 % passes that with probability 0.91, and 10 of 10 alone bounds the
-// rate below only by 74 % (one-sided 95 %, Clopper-Pearson).
+// Default suite: 6 seeded draws per effect (seeds 1-6), 12 clean records
+// (~60 s on one core). The 95 % claim itself rests on the long sweep
+// (pfw_diagnose_tool sweep, label long, docs/diagnosis.md); here 5 of 6 must
+// be named right: a true rate of 95 % passes that with probability 0.97, and
+// 6 of 6 alone bounds the rate below only by 61 % (one-sided 95 %,
+// Clopper-Pearson).
 struct Tally {
   int right = 0, n = 0;
   double min_gain_named = 1e9;
@@ -109,22 +110,22 @@ Tally run_draws(test::Effect e, unsigned first, int n) {
   return t;
 }
 
-TEST(HiddenEffect, RotationLocked) { EXPECT_GE(run_draws(test::Effect::rotation_locked, 1, 10).right, 9); }
+TEST(HiddenEffect, RotationLocked) { EXPECT_GE(run_draws(test::Effect::rotation_locked, 1, 6).right, 5); }
 TEST(HiddenEffect, StiffnessNonlinearity) {
-  EXPECT_GE(run_draws(test::Effect::stiffness_nonlinearity, 1, 10).right, 9);
+  EXPECT_GE(run_draws(test::Effect::stiffness_nonlinearity, 1, 6).right, 5);
 }
-TEST(HiddenEffect, DryFriction) { EXPECT_GE(run_draws(test::Effect::dry_friction, 1, 10).right, 9); }
-TEST(HiddenEffect, ContactLoss) { EXPECT_GE(run_draws(test::Effect::contact_loss, 1, 10).right, 9); }
-TEST(HiddenEffect, SecondMode) { EXPECT_GE(run_draws(test::Effect::second_mode, 1, 10).right, 9); }
+TEST(HiddenEffect, DryFriction) { EXPECT_GE(run_draws(test::Effect::dry_friction, 1, 6).right, 5); }
+TEST(HiddenEffect, ContactLoss) { EXPECT_GE(run_draws(test::Effect::contact_loss, 1, 6).right, 5); }
+TEST(HiddenEffect, SecondMode) { EXPECT_GE(run_draws(test::Effect::second_mode, 1, 6).right, 5); }
 TEST(HiddenEffect, OutsideTheCatalogueIsNotNamed) {
-  EXPECT_GE(run_draws(test::Effect::quadratic_damping, 1, 10).right, 9);
+  EXPECT_GE(run_draws(test::Effect::quadratic_damping, 1, 6).right, 5);
 }
 
 TEST(HiddenEffect, CleanRecordsGiveNoneAndNoGain) {
   diagnose::DiagnoseOptions opt;
   int none = 0;
   double gain_sum = 0;
-  const int n = 20;
+  const int n = 12;
   for (int i = 0; i < n; ++i) {
     const auto spec = test::draw(test::Effect::none, unsigned(101 + i));
     const auto d = diagnose::diagnose({test::make_effect_drop(spec).record}, opt);
@@ -137,7 +138,7 @@ TEST(HiddenEffect, CleanRecordsGiveNoneAndNoGain) {
     EXPECT_LT(best, 0.1) << "seed " << spec.seed;
   }
   std::printf("clean: %d of %d none, mean best candidate gain %+.4f\n", none, n, gain_sum / n);
-  EXPECT_GE(none, n - 1);
+  EXPECT_GE(none, n - 1);  // the long sweep measures the rate: 1.7 % of 300
   EXPECT_LT(std::abs(gain_sum / n), 0.03);
 }
 
