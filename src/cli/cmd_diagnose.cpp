@@ -25,18 +25,6 @@ namespace {
 
 using nlohmann::json;
 
-// A CSV file, or FILE.h5:/GROUP (as `pfwheel identify`).
-ident::Record read_record_any(const std::string& spec) {
-  for (const char* ext : {".h5:", ".hdf5:"}) {
-    const auto pos = spec.rfind(ext);
-    if (pos != std::string::npos) {
-      const auto colon = pos + std::char_traits<char>::length(ext) - 1;
-      return io::read_record_h5(spec.substr(0, colon), spec.substr(colon + 1));
-    }
-  }
-  return ident::read_record_csv(spec);
-}
-
 json params_json(const diagnose::Params& p) {
   json j = json::object();
   for (const auto& [k, v] : p) {
@@ -193,7 +181,7 @@ int identify_model(const std::vector<std::string>& records, const std::string& m
                      "second_mode");
   std::vector<std::pair<std::string, diagnose::ModelFit>> fits;
   for (const auto& path : records) {
-    const auto rec = read_record_any(path);
+    const auto rec = io::read_record_any(path);
     fits.emplace_back(rec.source_file, diagnose::fit_model(rec, model, opt));
   }
   if (as_json) {
@@ -247,7 +235,7 @@ void register_diagnose(CLI::App& app, int& exit_code) {
     opt.ident.method = ident::Method::timefit;
     opt.validate();
     std::vector<ident::Record> recs;
-    for (const auto& path : args->records) recs.push_back(read_record_any(path));
+    for (const auto& path : args->records) recs.push_back(io::read_record_any(path));
     const auto d = diagnose::diagnose(recs, opt);
     if (args->json) std::cout << diagnosis_json(d, opt).dump(2) << "\n";
     else print_text(d);

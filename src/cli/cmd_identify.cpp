@@ -122,17 +122,6 @@ void print_table(const std::vector<ident::IdentResult>& res, const std::optional
   }
 }
 
-// A CSV file, or FILE.h5:/GROUP for a record in an HDF5 group (src/io/record_h5.hpp).
-ident::Record read_any(const std::string& spec) {
-  for (const char* ext : {".h5:", ".hdf5:"}) {
-    const auto pos = spec.rfind(ext);
-    if (pos != std::string::npos) {
-      const auto colon = pos + std::char_traits<char>::length(ext) - 1;
-      return io::read_record_h5(spec.substr(0, colon), spec.substr(colon + 1));
-    }
-  }
-  return ident::read_record_csv(spec);
-}
 
 }  // namespace
 
@@ -173,7 +162,7 @@ void register_identify(CLI::App& app, int& exit_code) {
     std::vector<ident::Record> recs;
     std::vector<ident::IdentResult> res;
     for (const auto& path : args->records) {
-      recs.push_back(read_any(path));
+      recs.push_back(io::read_record_any(path));
       res.push_back(ident::identify(recs.back(), opt));
     }
     std::optional<ident::BatchStats> batch;

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <filesystem>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -115,6 +116,17 @@ ident::Record read_record_h5(const std::string& path, const std::string& group) 
   }
   ident::validate_record(r);
   return r;
+}
+
+ident::Record read_record_any(const std::string& spec) {
+  for (const char* ext : {".h5:", ".hdf5:"}) {
+    const auto pos = spec.rfind(ext);
+    if (pos != std::string::npos) {
+      const auto colon = pos + std::char_traits<char>::length(ext) - 1;
+      return read_record_h5(spec.substr(0, colon), spec.substr(colon + 1));
+    }
+  }
+  return ident::read_record_csv(spec);
 }
 
 }  // namespace pfw::io

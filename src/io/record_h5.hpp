@@ -18,4 +18,8 @@ void write_record_h5(const std::string& path, const std::string& group, const id
 // the file, the group or dataset and the rule.
 ident::Record read_record_h5(const std::string& path, const std::string& group);
 
+// A record named on the command line: FILE.h5:/GROUP (or .hdf5:) for an HDF5
+// group, anything else a CSV file.
+ident::Record read_record_any(const std::string& spec);
+
 }  // namespace pfw::io
