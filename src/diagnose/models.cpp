@@ -202,25 +202,30 @@ double OdeModel::accel(const Eigen::VectorXd& p, double x, double v) const {
   return 0.0;
 }
 
+// Classical RK4 over one sample interval in kSubsteps steps.
+void OdeModel::advance_one_sample(const Eigen::VectorXd& p, double& x, double& v) const {
+  const double h = seg_.dt_s / kSubsteps;
+  for (int k = 0; k < kSubsteps; ++k) {
+    const double a1 = accel(p, x, v);
+    const double x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+    const double a2 = accel(p, x2, v2);
+    const double x3 = x + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+    const double a3 = accel(p, x3, v3);
+    const double x4 = x + h * v3, v4 = v + h * a3;
+    const double a4 = accel(p, x4, v4);
+    x += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
+    v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+  }
+}
+
 void OdeModel::signal(const Eigen::VectorXd& p, std::vector<double>& out) const {
   const std::size_t n = seg_.raw.size();
   fill_pre(out);
   double x = 0, v = 0, off = 0;
   initial(p, x, v, off);
-  const double h = seg_.dt_s / kSubsteps;
   for (std::size_t i = seg_.n_pre; i < n; ++i) {
     out[i] = accel(p, x, v) + off;
-    for (int k = 0; k < kSubsteps; ++k) {
-      const double a1 = accel(p, x, v);
-      const double x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
-      const double a2 = accel(p, x2, v2);
-      const double x3 = x + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
-      const double a3 = accel(p, x3, v3);
-      const double x4 = x + h * v3, v4 = v + h * a3;
-      const double a4 = accel(p, x4, v4);
-      x += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
-      v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
-    }
+    advance_one_sample(p, x, v);
   }
 }
 
@@ -228,20 +233,9 @@ double OdeModel::stop_time_s(const Eigen::VectorXd& p) const {
   const std::size_t n = seg_.raw.size();
   double x = 0, v = 0, off = 0, last_moving = 0.0;
   initial(p, x, v, off);
-  const double h = seg_.dt_s / kSubsteps;
   for (std::size_t i = seg_.n_pre; i < std::min(n, seg_.n_pre + seg_.n_window); ++i) {
     if (std::abs(v) > 0.01 * v_ref_) last_moving = double(i - seg_.n_pre) * seg_.dt_s;
-    for (int k = 0; k < kSubsteps; ++k) {
-      const double a1 = accel(p, x, v);
-      const double x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
-      const double a2 = accel(p, x2, v2);
-      const double x3 = x + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
-      const double a3 = accel(p, x3, v3);
-      const double x4 = x + h * v3, v4 = v + h * a3;
-      const double a4 = accel(p, x4, v4);
-      x += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
-      v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
-    }
+    advance_one_sample(p, x, v);
   }
   const double end = double(seg_.n_window - 1) * seg_.dt_s;
   return last_moving < end - 0.1 ? last_moving : -1.0;

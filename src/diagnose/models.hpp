@@ -128,6 +128,7 @@ public:
 
 private:
   double accel(const Eigen::VectorXd& p, double x, double v) const;
+  void advance_one_sample(const Eigen::VectorXd& p, double& x, double& v) const;
   Kind kind_;
   double x_ref_, v_ref_;
 };
