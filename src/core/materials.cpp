@@ -28,8 +28,7 @@ MaterialTable::MaterialTable(const std::vector<MaterialConfig>& materials,
       // Tsuji's beta gives the Hertzian contact exactly this restitution
       // (tests/core/test_contact_physics.cpp, Restitution.TsujiFormIsExactForHertz).
       p.beta_n = k::tsuji_beta(p.restitution);
-      p.beta_t = contact.tangential_damping_factor * p.beta_n;
-      // gamma_t / gamma_n = (beta_t / beta_n) sqrt(S_t / S_n), S_t / S_n = 4 G* / E*.
+      // gamma_t / gamma_n = factor sqrt(S_t / S_n), S_t / S_n = 4 G* / E* (beta_t = factor beta_n).
       p.tangential_damping_ratio = contact.tangential_damping_factor * std::sqrt(4.0 * p.g_eff_pa / p.e_eff_pa);
       pairs_[a * n + b] = p;
     }

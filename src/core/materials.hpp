@@ -18,7 +18,7 @@ namespace pfw {
 
 struct PairProperties {
   double e_eff_pa = 0, g_eff_pa = 0;
-  double restitution = 0, beta_n = 0, beta_t = 0, mu = 0, mu_r = 0;
+  double restitution = 0, beta_n = 0, mu = 0, mu_r = 0;
   double tangential_damping_ratio = 0;  // gamma_t / gamma_n
 };
 
