@@ -46,6 +46,23 @@ void lsdof_initial_state(double fn_hz, double zeta, double amplitude, double pha
   x0 = -(a0 + 2 * s * v0) / (wn * wn);
 }
 
+std::vector<std::string> HeldParams::param_names() const {
+  const auto all = m_.param_names();
+  std::vector<std::string> out;
+  for (auto i : free_) out.push_back(all[std::size_t(i)]);
+  return out;
+}
+Eigen::VectorXd HeldParams::expand(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd p = full_;
+  for (std::size_t j = 0; j < free_.size(); ++j) p[free_[j]] = q[Eigen::Index(j)];
+  return p;
+}
+Eigen::VectorXd HeldParams::pick(const Eigen::VectorXd& p) const {
+  Eigen::VectorXd q(Eigen::Index(free_.size()));
+  for (std::size_t j = 0; j < free_.size(); ++j) q[Eigen::Index(j)] = p[free_[j]];
+  return q;
+}
+
 // ---- LSDOF and its additive extensions ----
 
 Eigen::VectorXd LsdofModel::lower_bounds() const {
@@ -82,6 +99,20 @@ Eigen::VectorXd extend(const Eigen::VectorXd& base, std::initializer_list<double
   return v;
 }
 }  // namespace
+
+namespace {
+std::vector<std::string> extend_names(std::vector<std::string> base, std::initializer_list<const char*> more) {
+  for (const char* m : more) base.emplace_back(m);
+  return base;
+}
+}  // namespace
+
+std::vector<std::string> RotationLockedModel::param_names() const {
+  return extend_names(LsdofModel::param_names(), {"line_cos_mps2", "line_sin_mps2"});
+}
+std::vector<std::string> SecondModeModel::param_names() const {
+  return extend_names(LsdofModel::param_names(), {"fn2_hz", "zeta2", "amplitude2_mps2", "phase2_rad"});
+}
 
 Eigen::VectorXd RotationLockedModel::lower_bounds() const { return extend(LsdofModel::lower_bounds(), {-kInf, -kInf}); }
 Eigen::VectorXd RotationLockedModel::upper_bounds() const { return extend(LsdofModel::upper_bounds(), {kInf, kInf}); }

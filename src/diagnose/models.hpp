@@ -28,6 +28,10 @@ struct Segment {
   double rotation_hz = 0;                              // rpm / 60 (0: not spinning)
   std::vector<std::size_t> mask;                       // samples the residual uses (fitted blocks)
   std::vector<std::size_t> heldout;                    // held-out blocks (not used by the fit)
+  // Impact samples (values of n_pre) a model may choose: timefit's search
+  // range about the detected impact, widened by 3 samples on either side.
+  std::size_t impact_lo = 0, impact_hi = 0;
+  std::size_t n_detected = 0;  // the detected impact (ident::detect_impact) as an n_pre
 };
 
 // Signal model on a segment: residual = (filtfilt(signal) - filtered)[mask].
@@ -68,9 +72,7 @@ public:
 class RotationLockedModel : public LsdofModel {
 public:
   RotationLockedModel(const Segment& s, int order) : LsdofModel(s), order_(order) {}
-  std::vector<std::string> param_names() const override {
-    return {"fn_hz", "zeta", "amplitude_mps2", "phase_rad", "offset_mps2", "line_cos_mps2", "line_sin_mps2"};
-  }
+  std::vector<std::string> param_names() const override;  // the baseline's, line_cos_mps2, line_sin_mps2
   Eigen::VectorXd lower_bounds() const override;
   Eigen::VectorXd upper_bounds() const override;
   Eigen::VectorXd typical_scale() const override;
@@ -86,10 +88,7 @@ private:
 class SecondModeModel : public LsdofModel {
 public:
   using LsdofModel::LsdofModel;
-  std::vector<std::string> param_names() const override {
-    return {"fn_hz", "zeta", "amplitude_mps2", "phase_rad", "offset_mps2",
-            "fn2_hz", "zeta2", "amplitude2_mps2", "phase2_rad"};
-  }
+  std::vector<std::string> param_names() const override;  // the baseline's, fn2_hz, zeta2, amplitude2_mps2, phase2_rad
   Eigen::VectorXd lower_bounds() const override;
   Eigen::VectorXd upper_bounds() const override;
   Eigen::VectorXd typical_scale() const override;
@@ -131,6 +130,27 @@ private:
   void advance_one_sample(const Eigen::VectorXd& p, double& x, double& v) const;
   Kind kind_;
   double x_ref_, v_ref_;
+};
+
+// A model with some of its parameters held at given values; the others
+// (`free`, indices into the full vector) are fitted. m must outlive it.
+class HeldParams : public ident::ResidualModel {
+public:
+  HeldParams(const ident::ResidualModel& m, Eigen::VectorXd full, std::vector<Eigen::Index> free)
+      : m_(m), full_(std::move(full)), free_(std::move(free)) {}
+  std::vector<std::string> param_names() const override;
+  Eigen::Index num_residuals() const override { return m_.num_residuals(); }
+  void residuals(const Eigen::VectorXd& q, Eigen::VectorXd& r) const override { m_.residuals(expand(q), r); }
+  Eigen::VectorXd lower_bounds() const override { return pick(m_.lower_bounds()); }
+  Eigen::VectorXd upper_bounds() const override { return pick(m_.upper_bounds()); }
+  Eigen::VectorXd typical_scale() const override { return pick(m_.typical_scale()); }
+  Eigen::VectorXd expand(const Eigen::VectorXd& q) const;  // free values -> full vector
+  Eigen::VectorXd pick(const Eigen::VectorXd& p) const;    // full vector -> free values
+
+private:
+  const ident::ResidualModel& m_;
+  Eigen::VectorXd full_;
+  std::vector<Eigen::Index> free_;
 };
 
 // Initial state (x0, v0) of the linear ODE whose acceleration is
