@@ -39,6 +39,12 @@ constexpr double kNoiseMarginS = 0.1;  // 0.05 s left 0.05 m/s^2 of ringing in a
 // lines, so they would count as misfit. 0.1 s after the window (where the
 // record has it) and the first half of the pre-impact part are left out.
 constexpr double kTailS = 0.1;
+// Impact samples a model may choose, about the detected impact (the first
+// sample that leaves the free-fall band, late on a slow rise): timefit's own
+// search range (24 ms before, 3 samples after) widened by the 3 samples of
+// the refinement on either side.
+constexpr double kImpactBeforeS = 0.03;
+constexpr long kImpactAfter = 6;
 
 std::string num(double v) {
   char b[32];
@@ -183,10 +189,12 @@ Segment shifted(const Segment& s, int d) {
 }
 
 // LM from each start; the lowest fitted SSE wins. With `refine`, a fit that
-// is significant against the baseline is refitted with the impact 1-2 samples
-// either side (up to 3): timefit chose the impact sample with the LSDOF model, and an
-// unmodelled effect pulls that choice (a second mode moved it by one sample
-// in a noiseless record, leaving 0.2 m/s^2 of misfit at the kink).
+// is significant against the baseline is refitted with the impact 1-3 samples
+// either side (within the segment's allowed impacts): timefit chose the
+// impact sample with the LSDOF model, and an unmodelled effect pulls that
+// choice (a second mode moved it by one sample in a noiseless record, leaving
+// 0.2 m/s^2 of misfit at the kink; by 6-10 samples in noisy ones, which
+// second_mode and contact_loss handle with starts of their own).
 Fitted fit_best(const SegmentModel& model, const std::vector<Eigen::VectorXd>& starts, const std::string& name,
                 const DiagnoseOptions& opt, const Refine* refine = nullptr) {
   // 80 iterations and 1e-9: the decision compares sums of squares to ~1e-3;
@@ -209,12 +217,16 @@ Fitted fit_best(const SegmentModel& model, const std::vector<Eigen::VectorXd>& s
   const double T = refine->n_eff * std::log(refine->sse0 / std::max(f.fit.sse_fit, 1e-300));
   if (!(chi2_sf_local(T, refine->extra) < refine->alpha)) return f;
   const Segment& s = model.segment();
+  auto allowed = [&s](int d) {
+    const long i = long(s.n_pre) + d;
+    return i >= long(s.impact_lo) && i <= long(s.impact_hi) && i > long(s.n_fall) + 1;
+  };
+  const Eigen::VectorXd p_first = f.p;  // every shift from the first fit: independent of the order tried
   for (int d : {-1, 1, -2, 2, -3, 3}) {
-    // Keep at least the fitted pre-impact samples before the moved impact.
-    if (long(s.n_pre) + d <= long(s.n_fall) + 1) continue;
+    if (!allowed(d)) continue;
     const Segment s2 = shifted(s, d);
     const auto m2 = refine->factory(s2);
-    auto fr = ident::lm_fit(*m2, f.p, lm);
+    auto fr = ident::lm_fit(*m2, p_first, lm);
     if (std::isfinite(fr.sse) && fr.sse < f.fit.sse_fit) {
       f = evaluate(*m2, fr.p, name, opt, fr.converged);
       f.fit.impact_shift = d;
@@ -229,7 +241,6 @@ struct Prepared {
   ident::IdentResult ident;
   Segment seg;
   double noise_floor = 0;
-  double fall_time_s = 0;
 };
 
 Prepared prepare(const ident::Record& rec, const DiagnoseOptions& opt, bool heldout) {
@@ -274,6 +285,13 @@ Prepared prepare(const ident::Record& rec, const DiagnoseOptions& opt, bool held
       s.rotation_hz = std::abs(rate_hz);
     }
   }
+  {
+    const long det = long(id.impact.index) - long(first);
+    const long before_n = std::lround(kImpactBeforeS * id.fs_hz);
+    s.impact_lo = std::size_t(std::max(long(s.n_fall) + 2, det - before_n));
+    s.impact_hi = std::size_t(std::max(long(s.impact_lo), det + kImpactAfter));
+    s.n_detected = std::size_t(std::clamp(det, long(s.impact_lo), long(s.impact_hi)));
+  }
   const auto block_n = std::max<std::size_t>(1, std::size_t(std::lround(opt.block_s * id.fs_hz)));
   const auto pre_mask = std::size_t(std::lround(kPreMaskS * id.fs_hz));
   for (std::size_t i = s.n_pre > pre_mask ? s.n_pre - pre_mask : 0; i < s.n_pre + s.n_window; ++i) {
@@ -293,7 +311,6 @@ Prepared prepare(const ident::Record& rec, const DiagnoseOptions& opt, bool held
   };
   if (fall > 2 * margin + std::size_t(0.1 * id.fs_hz)) pr.noise_floor = rms_about_mean(margin, fall - margin);
   else if (id.impact.index > fall + 2 * margin + 20) pr.noise_floor = rms_about_mean(fall + margin, id.impact.index - margin);
-  pr.fall_time_s = double(impact - fall) * s.dt_s;
   return pr;
 }
 
@@ -431,6 +448,123 @@ Fitted fit_rotation(const Segment& s, const Fitted& base, const DiagnoseOptions&
   return out;
 }
 
+// The segment cut at sample `end` (the model's filter end effect then falls
+// on the last kTailS, which the mask leaves out).
+Segment truncated(const Segment& s, std::size_t end) {
+  Segment o = s;
+  end = std::min(end, s.raw.size());
+  o.raw.resize(end);
+  o.filtered.resize(end);
+  if (o.wheel_angle_rad) o.wheel_angle_rad->resize(end);
+  const auto tail = std::size_t(std::lround(kTailS * s.fs_hz));
+  o.n_window = std::min(s.n_window, end > s.n_pre + tail ? end - tail - s.n_pre : 0);
+  o.mask.clear();
+  for (auto i : s.mask)
+    if (i < s.n_pre + o.n_window) o.mask.push_back(i);
+  o.heldout.clear();
+  for (auto i : s.heldout)
+    if (i < s.n_pre + o.n_window) o.heldout.push_back(i);
+  return o;
+}
+
+// contact_loss. The model fixes x0 at the touch-down, so the impact sample
+// is part of its physics, and so is the touch-down speed g t_fall. timefit
+// chose the impact with the LSDOF model, which a bouncing record pulls by up
+// to 6 samples; the detector's impact (the first sample out of the free-fall
+// band) is at or up to 3 samples after the touch-down (its jump c v0 can be
+// small). And a bouncing record's sum of squares is rough in (fn, zeta, v0):
+// every bounce's timing depends on all earlier ones, and a free flight level
+// g_r trades against v0 (the same flight time 2 v0 / g_r). So:
+//   1. a grid over (impact, fn, zeta), the impact the baseline's or 0-3
+//      samples before the detector's, v0 = g t_fall for that impact, scored
+//      on the first 0.5 s (the first bounces);
+//   2. from the 3 best points, continuation over the first 0.3, 0.5, 0.8 and
+//      1.2 s with (fn, zeta, v0) fitted and g_r held at g (the flight level a
+//      free fall reads), then every parameter over the whole window; each
+//      grid point and the baseline are fitted directly as well (continuation
+//      can lose a record with few bounces);
+//   3. the impact of the best fit refined as for every candidate.
+// (The misses of the long sweep at 314bfc4 were all 1-5 samples off the
+// impact, or v0 from timefit's impact 4 % off, or g_r drifted to 8.7 m/s^2.)
+Fitted fit_contact(const Segment& s, const Fitted& base, const DiagnoseOptions& opt, double x_ref, double v_ref,
+                   const Refine& r) {
+  const auto kind = OdeModel::Kind::contact;
+  const double g = s.gravity_mps2;
+  auto allowed = [&s](int d) {
+    const long i = long(s.n_pre) + d;
+    return i >= long(s.impact_lo) && i <= long(s.impact_hi) && i > long(s.n_fall) + 1;
+  };
+  auto touchdown_speed = [&](const Segment& sg) { return -g * double(sg.n_pre - sg.n_fall) * sg.dt_s; };
+  std::vector<int> shifts{0};
+  for (int k = 0; k <= 3; ++k) {
+    const int d = int(long(s.n_detected) - k - long(s.n_pre));
+    if (allowed(d) && std::find(shifts.begin(), shifts.end(), d) == shifts.end()) shifts.push_back(d);
+  }
+  struct Point {
+    double sse;
+    int shift;
+    Eigen::VectorXd q;
+  };
+  std::vector<Point> grid;
+  // 48 log-spaced fn 1.5-25 Hz (6 % steps) by 7 damping ratios; the grid's
+  // segment ends 0.5 s after impact plus the tail (a third of the cost).
+  const auto early_end = s.n_pre + std::size_t(std::lround((0.5 + kTailS) / s.dt_s)) + 8;
+  for (int d : shifts) {
+    const Segment se = truncated(shifted(s, d), early_end);
+    const OdeModel me(se, kind, x_ref, v_ref);
+    const double v0 = touchdown_speed(se);
+    for (int jf = 0; jf < 48; ++jf)
+      for (double z : {0.03, 0.06, 0.1, 0.15, 0.2, 0.3, 0.45}) {
+        Eigen::VectorXd q(5);
+        q << 1.5 * std::pow(25.0 / 1.5, jf / 47.0), z, v0, 0.0, g;
+        grid.push_back({ident::sum_squares(me, q), d, q});
+      }
+  }
+  std::sort(grid.begin(), grid.end(), [](const Point& a, const Point& c) { return a.sse < c.sse; });
+  grid.resize(std::min<std::size_t>(3, grid.size()));
+  ident::LmOptions lm;
+  lm.max_iterations = 80;
+  lm.rel_tolerance = 1e-9;
+  ident::LmOptions lc;
+  lc.max_iterations = 40;
+  double best_sse = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_p;
+  int best_shift = 0;
+  auto full_fit = [&](int d, const Eigen::VectorXd& st) {
+    const Segment sd = shifted(s, d);
+    const OdeModel md(sd, kind, x_ref, v_ref);
+    auto fr = ident::lm_fit(md, st, lm);
+    if (std::isfinite(fr.sse) && fr.sse < best_sse) {
+      best_sse = fr.sse;
+      best_p = fr.p;
+      best_shift = d;
+    }
+  };
+  {
+    const auto& b = base.p;
+    Eigen::VectorXd q0(5);
+    q0 << b[0], b[1], touchdown_speed(s), b[4], g;
+    full_fit(0, q0);
+  }
+  for (const auto& pt : grid) {
+    const Segment sd = shifted(s, pt.shift);
+    Eigen::VectorXd q = pt.q;
+    for (double span_s : {0.3, 0.5, 0.8, 1.2}) {
+      const Segment part = truncated(sd, sd.n_pre + std::size_t(std::lround((span_s + kTailS) / s.dt_s)) + 8);
+      const OdeModel mp(part, kind, x_ref, v_ref);
+      const HeldParams hp(mp, q, {0, 1, 2});
+      q = hp.expand(ident::lm_fit(hp, hp.pick(q), lc).p);
+    }
+    full_fit(pt.shift, q);
+    full_fit(pt.shift, pt.q);
+  }
+  const Segment sb = shifted(s, best_shift);
+  const OdeModel mb(sb, kind, x_ref, v_ref);
+  Fitted f = fit_best(mb, {best_p}, "contact_loss", opt, &r);
+  f.fit.impact_shift += best_shift;
+  return f;
+}
+
 Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const Prepared& pr,
                const DiagnoseOptions& opt) {
   const auto& b = base.p;
@@ -465,60 +599,21 @@ Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const 
       starts.push_back(p0);
       break;
     }
-    case OdeModel::Kind::contact: {
+    case OdeModel::Kind::contact:
       name = "contact_loss";
-      const double g = s.gravity_mps2, vfall = -g * pr.fall_time_s;
-      Eigen::VectorXd q0(5);
-      q0 << b[0], b[1], vfall, b[4], g;
-      starts.push_back(q0);
-      // Touch-down at the free-fall speed g t_fall; a bouncing record
-      // misleads the baseline's fn, so a grid over absolute frequencies:
-      // 48 log-spaced 1.5-25 Hz (6 % steps) by 7 damping ratios, scored on
-      // the first 0.5 s (the first bounces; later ones only add roughness).
-      Segment early = s;
-      early.mask.clear();
-      for (auto i : s.mask)
-        if (i < s.n_pre + std::size_t(std::lround(0.5 / s.dt_s))) early.mask.push_back(i);
-      const OdeModel me(early, kind, x_ref, v_ref);
-      std::vector<std::pair<double, Eigen::VectorXd>> grid;
-      for (int jf = 0; jf < 48; ++jf)
-        for (double z : {0.03, 0.06, 0.1, 0.15, 0.2, 0.3, 0.45}) {
-          Eigen::VectorXd q(5);
-          q << 1.5 * std::pow(25.0 / 1.5, jf / 47.0), z, vfall, 0.0, g;
-          grid.emplace_back(ident::sum_squares(me, q), q);
-        }
-      std::sort(grid.begin(), grid.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
-      for (std::size_t i = 0; i < 3 && i < grid.size(); ++i) starts.push_back(grid[i].second);
       break;
-    }
-  }
-  if (kind == OdeModel::Kind::contact) {
-    // A bouncing record's sum of squares is rough in (fn, zeta, v0): every
-    // bounce's timing depends on all earlier ones. Continuation: fit the
-    // first 0.3 s, then 0.8 s, from the grid's starts, then the whole window.
-    std::vector<Eigen::VectorXd> cont(starts.begin() + 1, starts.end());
-    for (double span_s : {0.3, 0.8}) {
-      Segment part = s;
-      const auto end = s.n_pre + std::size_t(std::lround(span_s / s.dt_s));
-      part.mask.clear();
-      for (auto i : s.mask)
-        if (i < end) part.mask.push_back(i);
-      OdeModel mp(part, kind, x_ref, v_ref);
-      ident::LmOptions lm;
-      lm.max_iterations = 40;
-      for (auto& st : cont) st = ident::lm_fit(mp, st, lm).p;
-    }
-    // The direct starts stay too: continuation helps a long bounce sequence
-    // and can lose a short one (seed 7 of the contact_loss draws).
-    starts.insert(starts.end(), cont.begin(), cont.end());
   }
   // contact_loss fixes x0 at the touch-down, so it cannot absorb an impact
   // sample chosen by the baseline one or two samples off: its impact is
   // always searched (alpha 2 passes every fit), the others only when significant.
   Refine r{base.fit.sse_fit, base.fit.n_eff, extra_params(name), kind == OdeModel::Kind::contact ? 2.0 : opt.alpha,
            [kind, x_ref, v_ref](const Segment& sg) { return std::make_unique<OdeModel>(sg, kind, x_ref, v_ref); }};
-  Fitted f = fit_best(m, starts, name, opt, &r);
+  Fitted f = kind == OdeModel::Kind::contact ? fit_contact(s, base, opt, x_ref, v_ref, r)
+                                              : fit_best(m, starts, name, opt, &r);
   const auto& p = f.p;
+  // The fitted model on its own impact, for the stop time and the flights.
+  const Segment sf = shifted(s, f.fit.impact_shift);
+  const OdeModel mf(sf, kind, x_ref, v_ref);
   switch (kind) {
     case OdeModel::Kind::stiffness: {
       f.fit.parameters.emplace_back("reference_amplitude_m", x_ref);
@@ -534,18 +629,18 @@ Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const 
     }
     case OdeModel::Kind::friction:
       f.fit.parameters.emplace_back("friction_n", p[5] * pr.ident.mass_kg);
-      f.fit.parameters.emplace_back("stop_time_s", m.stop_time_s(p));
+      f.fit.parameters.emplace_back("stop_time_s", mf.stop_time_s(p));
       f.fit.signature_name = "stop_time_s";  // -1: the model does not stop in the window
-      f.fit.signature_value = m.stop_time_s(p);
+      f.fit.signature_value = mf.stop_time_s(p);
       break;
     case OdeModel::Kind::contact: {
       std::vector<double> sig;
-      m.signal(p, sig);
+      mf.signal(p, sig);
       int flight = 0;
-      for (std::size_t i = s.n_pre; i < s.n_pre + s.n_window; ++i)
+      for (std::size_t i = sf.n_pre; i < sf.n_pre + sf.n_window; ++i)
         if (std::abs(sig[i] - p[3] + p[4]) < 1e-9 * p[4]) ++flight;
       f.fit.signature_name = "flight_fraction";  // share of the window in free flight
-      f.fit.signature_value = double(flight) / double(s.n_window);
+      f.fit.signature_value = double(flight) / double(sf.n_window);
       f.fit.parameters.emplace_back("flight_fraction", f.fit.signature_value);
       // Free flight reads the record's own free-fall level (the arm-mounted
       // accelerometer reads 1.26 times the centre's, brief): within 25 %.
@@ -563,7 +658,48 @@ Fitted fit_ode(const Segment& s, const Fitted& base, OdeModel::Kind kind, const 
   return f;
 }
 
+std::vector<Eigen::VectorXd> second_mode_starts(const Segment& s, const Fitted& base, const DiagnoseOptions& opt);
+
 Fitted fit_second_mode(const Segment& s, const Fitted& base, const DiagnoseOptions& opt) {
+  SecondModeModel m(s);
+  Refine r{base.fit.sse_fit, base.fit.n_eff, 4, opt.alpha,
+           [](const Segment& sg) { return std::make_unique<SecondModeModel>(sg); }};
+  Fitted f = fit_best(m, second_mode_starts(s, base, opt), "second_mode", opt, &r);
+  // The baseline's impact was chosen by timefit with the LSDOF model, which
+  // a second mode's fast start pulls 6-10 samples early (every second_mode
+  // miss of the long sweep at commit 314bfc4); the fit starts afresh at the
+  // detected impact as well (both lie in the range timefit searched).
+  const int d = int(long(s.n_detected) - long(s.n_pre));
+  if (std::abs(d) > 3) {
+    const Segment sd = shifted(s, d);
+    SecondModeModel md(sd);
+    Fitted g = fit_best(md, second_mode_starts(sd, base, opt), "second_mode", opt, &r);
+    if (g.fit.sse_fit < f.fit.sse_fit) {
+      g.fit.impact_shift += d;
+      f = std::move(g);
+    }
+  }
+  f.fit.signature_name = "amplitude_ratio";  // second mode / first mode, at impact
+  f.fit.signature_value = std::abs(f.p[7]) / std::max(std::abs(f.p[2]), 1e-12);
+  const double fd2 = f.p[5] * std::sqrt(1 - f.p[6] * f.p[6]), fd1 = f.p[0] * std::sqrt(1 - f.p[1] * f.p[1]);
+  f.fit.parameters.emplace_back("fd2_hz", fd2);
+  // Two modes, not one mode split in two: 15 % apart (a 2 s window resolves
+  // 0.5 Hz; two decays at one frequency mimic a non-exponential envelope).
+  // And it must decay (by 20 % over the window): a mode that does not is a
+  // persistent line, rotation_locked's signature, not a structural mode.
+  const double window_s = double(s.n_window) * s.dt_s;
+  if (std::abs(fd2 / fd1 - 1.0) < 0.15) {
+    f.fit.plausible = false;
+    f.fit.note = "the two frequencies are less than 15 % apart";
+  } else if (std::min(f.p[6] * f.p[5], f.p[1] * f.p[0]) * kTwoPi * window_s < 0.22) {
+    f.fit.plausible = false;
+    f.fit.note = "one of the two modes does not decay within the window (a persistent line)";
+  }
+  return f;
+}
+
+// Starts of the second_mode fit on segment s (impact at s.n_pre).
+std::vector<Eigen::VectorXd> second_mode_starts(const Segment& s, const Fitted& base, const DiagnoseOptions& opt) {
   const auto& b = base.p;
   const std::size_t n = s.raw.size();
   // Grid over (fn2, zeta2) with the linear parts of both modes and the offset
@@ -629,26 +765,7 @@ Fitted fit_second_mode(const Segment& s, const Fitted& base, const DiagnoseOptio
     q << b, 2.0 * b[0], 0.05, 0.0, 0.0;
     starts.push_back(q);
   }
-  Refine r{base.fit.sse_fit, base.fit.n_eff, 4, opt.alpha,
-           [](const Segment& sg) { return std::make_unique<SecondModeModel>(sg); }};
-  Fitted f = fit_best(m, starts, "second_mode", opt, &r);
-  f.fit.signature_name = "amplitude_ratio";  // second mode / first mode, at impact
-  f.fit.signature_value = std::abs(f.p[7]) / std::max(std::abs(f.p[2]), 1e-12);
-  const double fd2 = f.p[5] * std::sqrt(1 - f.p[6] * f.p[6]), fd1 = f.p[0] * std::sqrt(1 - f.p[1] * f.p[1]);
-  f.fit.parameters.emplace_back("fd2_hz", fd2);
-  // Two modes, not one mode split in two: 15 % apart (a 2 s window resolves
-  // 0.5 Hz; two decays at one frequency mimic a non-exponential envelope).
-  // And it must decay (by 20 % over the window): a mode that does not is a
-  // persistent line, rotation_locked's signature, not a structural mode.
-  const double window_s = double(s.n_window) * s.dt_s;
-  if (std::abs(fd2 / fd1 - 1.0) < 0.15) {
-    f.fit.plausible = false;
-    f.fit.note = "the two frequencies are less than 15 % apart";
-  } else if (std::min(f.p[6] * f.p[5], f.p[1] * f.p[0]) * kTwoPi * window_s < 0.22) {
-    f.fit.plausible = false;
-    f.fit.note = "one of the two modes does not decay within the window (a persistent line)";
-  }
-  return f;
+  return starts;
 }
 
 // Extra parameters of a candidate over the baseline (for the LR statistic).
@@ -684,14 +801,24 @@ Segment fit_baseline(const Prepared& pr, const DiagnoseOptions& opt, Fitted& bas
   return shifted(pr.seg, base.fit.impact_shift);
 }
 
+// One candidate on the baseline's segment s; its impact_shift counted from
+// timefit's impact, as the baseline's.
+Fitted fit_candidate(const std::string& name, const Segment& s, const Fitted& base, const Prepared& pr,
+                     const DiagnoseOptions& opt) {
+  Fitted f;
+  if (name == "rotation_locked") f = fit_rotation(s, base, opt);
+  else if (name == "stiffness_nonlinearity") f = fit_ode(s, base, OdeModel::Kind::stiffness, pr, opt);
+  else if (name == "dry_friction") f = fit_ode(s, base, OdeModel::Kind::friction, pr, opt);
+  else if (name == "contact_loss") f = fit_ode(s, base, OdeModel::Kind::contact, pr, opt);
+  else f = fit_second_mode(s, base, opt);
+  f.fit.impact_shift += base.fit.impact_shift;
+  return f;
+}
+
 std::vector<Fitted> fit_all(const Prepared& pr, const DiagnoseOptions& opt, Fitted& base) {
   const Segment s = fit_baseline(pr, opt, base);
   std::vector<Fitted> c;
-  c.push_back(fit_rotation(s, base, opt));
-  c.push_back(fit_ode(s, base, OdeModel::Kind::stiffness, pr, opt));
-  c.push_back(fit_ode(s, base, OdeModel::Kind::friction, pr, opt));
-  c.push_back(fit_ode(s, base, OdeModel::Kind::contact, pr, opt));
-  c.push_back(fit_second_mode(s, base, opt));
+  for (const char* name : kCandidates) c.push_back(fit_candidate(name, s, base, pr, opt));
   add_derived(base.fit, pr.ident);
   for (auto& f : c)
     if (f.fit.applicable) add_derived(f.fit, pr.ident);
@@ -890,13 +1017,7 @@ ModelFit fit_model(const ident::Record& record, const std::string& name, const D
   const Prepared pr = prepare(record, opt, false);
   Fitted base;
   const Segment s = fit_baseline(pr, opt, base);
-  Fitted f;
-  if (name == "lsdof") f = base;
-  else if (name == "rotation_locked") f = fit_rotation(s, base, opt);
-  else if (name == "stiffness_nonlinearity") f = fit_ode(s, base, OdeModel::Kind::stiffness, pr, opt);
-  else if (name == "dry_friction") f = fit_ode(s, base, OdeModel::Kind::friction, pr, opt);
-  else if (name == "contact_loss") f = fit_ode(s, base, OdeModel::Kind::contact, pr, opt);
-  else f = fit_second_mode(s, base, opt);
+  Fitted f = name == "lsdof" ? base : fit_candidate(name, s, base, pr, opt);
   if (!f.fit.applicable)
     throw InputError(record.source_file, "--model", name, "not applicable to this record: " + f.fit.note);
   add_derived(f.fit, pr.ident);

@@ -8,6 +8,7 @@
 
 #include "common/input_error.hpp"
 #include "diagnose/diagnose.hpp"
+#include "diagnose/models.hpp"
 #include "synthetic_drop.hpp"
 #include "synthetic_effects.hpp"
 
@@ -38,6 +39,32 @@ TEST(DiagnoseStats, LjungBoxSeparatesWhiteFromCorrelated) {
   }
   EXPECT_GT(diagnose::ljung_box(w, 10).p, 0.01);
   EXPECT_LT(diagnose::ljung_box(ar, 10).p, 1e-10);
+}
+
+// A parameter held by HeldParams stays at its value; the others are fitted.
+TEST(DiagnoseModels, HeldParamsFitsOnlyTheFreeOnes) {
+  struct Quadratic : ident::ResidualModel {
+    std::vector<double> t, y;
+    std::vector<std::string> param_names() const override { return {"a", "b", "c"}; }
+    Eigen::Index num_residuals() const override { return Eigen::Index(t.size()); }
+    void residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const override {
+      r.resize(Eigen::Index(t.size()));
+      for (std::size_t i = 0; i < t.size(); ++i) r[Eigen::Index(i)] = p[0] + p[1] * t[i] + p[2] * t[i] * t[i] - y[i];
+    }
+  } m;
+  for (int i = 0; i < 20; ++i) {
+    m.t.push_back(0.1 * i);
+    m.y.push_back(1.0 + 2.0 * m.t.back() - 3.0 * m.t.back() * m.t.back());
+  }
+  Eigen::VectorXd full(3);
+  full << 0.0, 2.0, 0.0;  // b held at its true value
+  const diagnose::HeldParams h(m, full, {0, 2});
+  EXPECT_EQ(h.param_names(), (std::vector<std::string>{"a", "c"}));
+  const auto fr = ident::lm_fit(h, h.pick(full));
+  const Eigen::VectorXd p = h.expand(fr.p);
+  EXPECT_NEAR(p[0], 1.0, 1e-8);
+  EXPECT_DOUBLE_EQ(p[1], 2.0);
+  EXPECT_NEAR(p[2], -3.0, 1e-8);
 }
 
 // ---- the generator (test code, checked against the closed form) ----
@@ -168,6 +195,45 @@ double param(const diagnose::ModelFit& f, const std::string& name) {
     if (k == name) return v;
   ADD_FAILURE() << "no parameter " << name << " in " << f.name;
   return NAN;
+}
+
+// The draws behind the misses of the long sweep at 314bfc4 (docs/diagnosis.md,
+// "Failure causes"): the impact sample timefit chooses with the LSDOF model is
+// several samples off on these records, and the extended model must find the
+// true one (the first sample of the response in the generator) on its own.
+long true_impact(const test::EffectSpec& s) { return long(std::ceil(test::impact_time(s) * s.fs_hz)); }
+long fitted_impact(const diagnose::RecordDiagnosis& r, std::size_t candidate) {
+  return long(r.ident.timefit.impact_index) + r.candidates[candidate].impact_shift;
+}
+
+TEST(Diagnose, SecondModeFindsTheImpactTimefitMisses) {
+  // fn 5.5 Hz, zeta 0.18 and a second mass at 16.7 Hz (coupled 4.73 and
+  // 19.5 Hz): the fast mode pulls timefit's impact 8 samples early.
+  const auto spec = test::draw(test::Effect::second_mode, 1012);
+  const auto d = diagnose::diagnose({test::make_effect_drop(spec).record}, diagnose::DiagnoseOptions{});
+  const auto& r = d.records[0];
+  ASSERT_GE(std::abs(long(r.ident.timefit.impact_index) - true_impact(spec)), 4) << "the case no longer tests this";
+  EXPECT_EQ(d.named_cause, "second_mode");
+  EXPECT_LE(std::abs(fitted_impact(r, 4) - true_impact(spec)), 1);
+  const auto [lo, hi] = test::coupled_hz(spec);
+  EXPECT_NEAR(param(r.candidates[4], "fn_hz"), lo, 0.02 * lo);
+  EXPECT_NEAR(param(r.candidates[4], "fn2_hz"), hi, 0.02 * hi);
+}
+
+TEST(Diagnose, ContactLossFitsALongBounceSequence) {
+  // fn 7.1 Hz, zeta 0.058: in the air for 1.07 s of the 3 s, the bounces'
+  // timing hangs on fn, zeta and v0 together; timefit's impact 4 samples late.
+  const auto spec = test::draw(test::Effect::contact_loss, 1002);
+  const auto d = diagnose::diagnose({test::make_effect_drop(spec).record}, diagnose::DiagnoseOptions{});
+  const auto& r = d.records[0];
+  ASSERT_GE(std::abs(long(r.ident.timefit.impact_index) - true_impact(spec)), 3) << "the case no longer tests this";
+  EXPECT_EQ(d.named_cause, "contact_loss");
+  EXPECT_EQ(fitted_impact(r, 3), true_impact(spec));
+  const auto& f = r.candidates[3];
+  EXPECT_NEAR(param(f, "fn_hz"), spec.fn_hz, 0.01 * spec.fn_hz);
+  EXPECT_NEAR(param(f, "zeta"), spec.zeta, 0.05 * spec.zeta);
+  EXPECT_NEAR(param(f, "v0_mps"), -std::sqrt(2 * spec.g * spec.h_m), 0.02);
+  EXPECT_NEAR(param(f, "release_mps2"), spec.g, 0.01 * spec.g);
 }
 
 TEST(Diagnose, ExtendedModelsReportTheirParameters) {
