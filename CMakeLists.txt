@@ -20,15 +20,8 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Bullet: the rig links Debian's double-precision build (src/rig/CMakeLists.txt).
 find_package(Bullet REQUIRED)
-# Debian's BulletConfig.cmake gives paths relative to BULLET_ROOT_DIR: wrap them
-# in an imported target so the rig (and only the rig) links it cleanly.
-add_library(pfw_bullet INTERFACE)
-target_include_directories(pfw_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
-foreach(lib ${BULLET_LIBRARIES})
-  find_library(PFW_BULLET_${lib} NAMES ${lib} PATHS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} REQUIRED)
-  target_link_libraries(pfw_bullet INTERFACE ${PFW_BULLET_${lib}})
-endforeach()
 
 # ---- Common compile flags ----------------------------------------------------
 add_library(pfw_flags INTERFACE)

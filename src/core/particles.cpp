@@ -1,5 +1,7 @@
 #include "core/particles.hpp"
 
+#include "pfw/kernels/integrator.hpp"
+
 namespace pfw {
 
 namespace {
@@ -25,6 +27,14 @@ void Particles::permute(const std::vector<std::size_t>& order) {
                   &vx_mps, &vy_mps, &vz_mps, &wx_radps, &wy_radps, &wz_radps, &fx_n, &fy_n, &fz_n,
                   &tx_nm, &ty_nm, &tz_nm, &ext_fx_n, &ext_fy_n, &ext_fz_n})
     apply(*v, order);
+}
+
+void set_sphere_mass(Particles& p, std::size_t i, double density_kg_per_m3) {
+  const double r = p.radius_m[i];
+  const double m = density_kg_per_m3 * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+  p.mass_kg[i] = m;
+  p.inv_mass_per_kg[i] = 1.0 / m;
+  p.inv_inertia_per_kg_m2[i] = 1.0 / k::solid_sphere_inertia(m, r);
 }
 
 }  // namespace pfw

@@ -25,4 +25,8 @@ struct Particles {
   void permute(const std::vector<std::size_t>& order);
 };
 
+// Mass, inverse mass and inverse moment of inertia of slot i as a solid
+// sphere of its radius and the given density.
+void set_sphere_mass(Particles& p, std::size_t i, double density_kg_per_m3);
+
 }  // namespace pfw

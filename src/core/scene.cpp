@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/input_error.hpp"
+#include "core/splitmix64.hpp"
 #include "pfw/kernels/integrator.hpp"
 
 namespace pfw {
@@ -12,27 +13,6 @@ namespace pfw {
 namespace {
 
 k::Vec3 v3(const Vec3Array& a) { return {a[0], a[1], a[2]}; }
-
-// splitmix64 (Steele, Lea & Flood 2014): a tiny, portable generator, so the
-// same seed gives the same packing with any standard library.
-struct SplitMix64 {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform(double a, double b) { return a + (b - a) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
-
-void set_mass(Particles& p, std::size_t i, double density) {
-  const double r = p.radius_m[i];
-  const double m = density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
-  p.mass_kg[i] = m;
-  p.inv_mass_per_kg[i] = 1.0 / m;
-  p.inv_inertia_per_kg_m2[i] = 1.0 / k::solid_sphere_inertia(m, r);
-}
 
 }  // namespace
 
@@ -97,7 +77,7 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
     p.species[i] = species;
     p.radius_m[i] = r;
     p.x_m[i] = x.x; p.y_m[i] = x.y; p.z_m[i] = x.z;
-    set_mass(p, i, density);
+    set_sphere_mass(p, i, density);
     if (pc.initial_solid_body_rotation) {
       const k::Vec3 v = omega * k::cross(ax, x - v3(cyl->motion.axis_point_m));
       p.vx_mps[i] = v.x; p.vy_mps[i] = v.y; p.vz_mps[i] = v.z;
@@ -123,7 +103,7 @@ BuiltScene build_scene(const SceneConfig& cfg, const std::vector<TriangleMesh>& 
       parts.x_m[i] = data->x_m[i]; parts.y_m[i] = data->y_m[i]; parts.z_m[i] = data->z_m[i];
       parts.vx_mps[i] = data->vx_mps[i]; parts.vy_mps[i] = data->vy_mps[i]; parts.vz_mps[i] = data->vz_mps[i];
       parts.wx_radps[i] = data->wx_radps[i]; parts.wy_radps[i] = data->wy_radps[i]; parts.wz_radps[i] = data->wz_radps[i];
-      set_mass(parts, i, data->density_kg_per_m3[i]);
+      set_sphere_mass(parts, i, data->density_kg_per_m3[i]);
     }
   } else {
     parts = lattice_fill(cfg, mats);

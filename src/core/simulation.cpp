@@ -1,6 +1,7 @@
 #include "core/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -17,11 +18,18 @@ constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
 
 std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
 
+// Whether two walls share their motion, so one reference frame serves both.
+// Driven walls are compared by their whole current state: the wheel gives
+// the rim and the carcass the same pose, set together every step.
 bool same_motion(const RigidRotation& a, const RigidRotation& b) {
-  if (a.omega_radps != b.omega_radps) return false;
+  if (a.driven != b.driven || a.omega_radps != b.omega_radps) return false;
+  if (a.driven)
+    return k::norm2(a.axis - b.axis) == 0.0 && k::norm2(a.axis_point_m - b.axis_point_m) == 0.0 &&
+           k::norm2(a.axis_point0_m - b.axis_point0_m) == 0.0 && a.angle_rad == b.angle_rad &&
+           k::norm2(a.velocity_mps - b.velocity_mps) == 0.0;
   if (a.omega_radps == 0.0) return true;
   // Same axis line: parallel directions and b's point on a's axis.
-  const k::Vec3 rel = b.axis_point_m - a.axis_point_m;
+  const k::Vec3 rel = b.axis_point0_m - a.axis_point0_m;
   return k::norm(k::cross(a.axis, b.axis)) < 1e-12 && k::dot(a.axis, b.axis) > 0.0 &&
          k::norm(k::cross(rel, a.axis)) < 1e-12;
 }
@@ -32,13 +40,19 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
     : parts_(std::move(particles)), walls_(std::move(walls)), mats_(std::move(materials)), p_(params) {
   if (p_.step_s <= 0.0) throw std::invalid_argument("Simulation: time step must be positive");
   for (const Wall& w : walls_) any_mesh_ |= (w.kind == WallKind::mesh);
-  frames_.push_back(RigidRotation{});  // the lab frame first
-  for (const Wall& w : walls_) {
-    if (w.motion.omega_radps == 0.0) continue;
+  frame_wall_.push_back(-1);  // the lab frame first
+  for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+    const Wall& w = walls_[wi];
+    if (!w.motion.moves()) continue;
     bool known = false;
-    for (const RigidRotation& f : frames_) known |= same_motion(f, w.motion);
-    if (!known && frames_.size() < 4) frames_.push_back(w.motion);
+    for (int f : frame_wall_) known |= f >= 0 && same_motion(walls_[static_cast<std::size_t>(f)].motion, w.motion);
+    if (!known && frame_wall_.size() < kMaxFrames) frame_wall_.push_back(static_cast<int>(wi));
   }
+  frame_build_.resize(frame_wall_.size());
+  mesh_build_vertices_.resize(walls_.size());
+  mesh_node_forces_.resize(walls_.size());
+  for (std::size_t wi = 0; wi < walls_.size(); ++wi)
+    if (walls_[wi].deformable) mesh_node_forces_[wi].assign(walls_[wi].vertices_m.size(), k::Vec3{});
   for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
   rolling_ = mats_.any_rolling();
   wall_slots_.assign(parts_.size() * kWallSlots, WallSlot{});
@@ -101,38 +115,53 @@ void Simulation::kick_drift() {
 // The neighbour list stays valid while no pair that was out of reach at the
 // build can have come into contact. A pair's distance is unchanged by any
 // rigid motion of the whole bed, so displacements are measured relative to a
-// reference rigid rotation: if every particle is within skin/2 of where that
-// rotation would have carried it, every distance changed by less than the
-// skin. The references tried are the lab frame and the rotation of each
-// moving wall; a centrifuged charge riding with its drum then keeps its list
-// for many revolutions' worth of steps instead of rebuilding every few steps
-// (which the lab-frame test, the one LAMMPS and LIGGGHTS use, would demand).
-// Mesh candidates are relative to the mesh: a reference other than the lab
-// or the mesh's own motion is not used when meshes are present.
+// reference rigid motion: if every particle is within skin/2 of where that
+// motion would have carried it, every distance changed by less than the
+// skin. The references tried are the lab frame and the motion of each
+// moving wall; a centrifuged charge riding with its drum (or wheel) then
+// keeps its list for many revolutions' worth of steps instead of rebuilding
+// every few steps (which the lab-frame test, the one LAMMPS and LIGGGHTS use,
+// would demand). Mesh candidates (particle to triangle) stay valid while the
+// particle's and the triangle's displacements in the same frame add up to
+// less than the skin; a triangle's points move by a barycentric mix of its
+// vertices' displacements (the frame maps are affine), so its vertices bound it.
+Simulation::FrameMap Simulation::frame_map(std::size_t f) const {
+  FrameMap m;
+  const int wi = frame_wall_[f];
+  if (wi < 0) return m;  // the lab: identity
+  const RigidRotation& mo = walls_[static_cast<std::size_t>(wi)].motion;
+  const FramePose& b = frame_build_[f];
+  m.from = b.axis_point_m;
+  m.to = mo.axis_point_m;
+  const double dth = mo.angle_rad - b.angle_rad;
+  const k::Vec3 ex = mo.rotate_by({1, 0, 0}, dth), ey = mo.rotate_by({0, 1, 0}, dth), ez = mo.rotate_by({0, 0, 1}, dth);
+  const double r[9] = {ex.x, ey.x, ez.x, ex.y, ey.y, ez.y, ex.z, ey.z, ez.z};
+  std::copy(r, r + 9, m.rot);
+  return m;
+}
+
+double Simulation::mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m) const {
+  const Wall& w = walls_[wall];
+  const int fw = frame_wall_[f];
+  if (!w.deformable && (fw >= 0 ? same_motion(w.motion, walls_[static_cast<std::size_t>(fw)].motion) : !w.motion.moves()))
+    return 0.0;  // a rigid mesh at rest in this frame
+  double max2 = 0.0;
+  const std::vector<k::Vec3>& ref = mesh_build_vertices_[wall];
+  for (std::size_t v = 0; v < ref.size(); ++v) max2 = std::max(max2, k::norm2(w.vertices_m[v] - m.apply(ref[v])));
+  return std::sqrt(max2);
+}
+
 bool Simulation::needs_rebuild() const {
   const std::size_t n = parts_.size();
-  constexpr int kMaxFrames = 4;
-  const int nf = std::min<int>(kMaxFrames, static_cast<int>(frames_.size()));
-  double rot[kMaxFrames][9];
-  k::Vec3 origin[kMaxFrames];
-  const double dt_build = time_s_ - build_time_s_;
-  for (int f = 0; f < nf; ++f) {
-    const RigidRotation& fr = frames_[static_cast<std::size_t>(f)];
-    origin[f] = fr.axis_point_m;
-    const k::Vec3 ex = fr.rotate_vector({1, 0, 0}, dt_build), ey = fr.rotate_vector({0, 1, 0}, dt_build),
-                  ez = fr.rotate_vector({0, 0, 1}, dt_build);
-    const double m[9] = {ex.x, ey.x, ez.x, ex.y, ey.y, ez.y, ex.z, ey.z, ez.z};
-    std::copy(m, m + 9, rot[f]);
-  }
+  const int nf = static_cast<int>(frame_wall_.size());
+  FrameMap maps[kMaxFrames];
+  for (int f = 0; f < nf; ++f) maps[f] = frame_map(static_cast<std::size_t>(f));
   double max2[kMaxFrames] = {0, 0, 0, 0};  // max is order-independent: safe across threads
 #pragma omp parallel for schedule(static) reduction(max : max2[:kMaxFrames]) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     for (int f = 0; f < nf; ++f) {
-      const double* R = rot[f];
-      const double rx = xref_[i] - origin[f].x, ry = yref_[i] - origin[f].y, rz = zref_[i] - origin[f].z;
-      const double dx = parts_.x_m[i] - (origin[f].x + R[0] * rx + R[1] * ry + R[2] * rz);
-      const double dy = parts_.y_m[i] - (origin[f].y + R[3] * rx + R[4] * ry + R[5] * rz);
-      const double dz = parts_.z_m[i] - (origin[f].z + R[6] * rx + R[7] * ry + R[8] * rz);
+      const k::Vec3 e = maps[f].apply({xref_[i], yref_[i], zref_[i]});
+      const double dx = parts_.x_m[i] - e.x, dy = parts_.y_m[i] - e.y, dz = parts_.z_m[i] - e.z;
       max2[f] = std::max(max2[f], dx * dx + dy * dy + dz * dz);
     }
   }
@@ -140,13 +169,10 @@ bool Simulation::needs_rebuild() const {
     const double dmax = std::sqrt(max2[f]);
     if (2.0 * dmax > p_.skin_m) continue;  // a pair can close by twice the largest displacement
     bool mesh_ok = true;
-    for (const Wall& w : walls_) {
-      if (w.kind != WallKind::mesh) continue;
-      // Mesh displacement relative to the reference frame.
-      const double rel = f == 0 ? w.max_displacement_m(build_time_s_, time_s_)
-                                : (same_motion(w.motion, frames_[static_cast<std::size_t>(f)]) ? 0.0 : 1e300);
-      if (dmax + rel > p_.skin_m) { mesh_ok = false; break; }
-    }
+    for (std::size_t wi = 0; wi < walls_.size() && mesh_ok; ++wi)
+      if (walls_[wi].kind == WallKind::mesh &&
+          dmax + mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > p_.skin_m)
+        mesh_ok = false;
     if (mesh_ok) return false;
   }
   return true;
@@ -227,7 +253,13 @@ void Simulation::rebuild() {
     build_mesh_candidates(walls_, parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(),
                           parts_.radius_m.data(), n, p_.skin_m, mesh_cand_);
   xref_ = parts_.x_m; yref_ = parts_.y_m; zref_ = parts_.z_m;
-  build_time_s_ = time_s_;
+  for (std::size_t f = 0; f < frame_wall_.size(); ++f)
+    if (frame_wall_[f] >= 0) {
+      const RigidRotation& mo = walls_[static_cast<std::size_t>(frame_wall_[f])].motion;
+      frame_build_[f] = FramePose{mo.axis_point_m, mo.angle_rad};
+    }
+  for (std::size_t wi = 0; wi < walls_.size(); ++wi)
+    if (walls_[wi].kind == WallKind::mesh) mesh_build_vertices_[wi] = walls_[wi].vertices_m;
   ++builds_;
 }
 
@@ -298,12 +330,15 @@ void Simulation::particle_pass(bool kick) {
   const std::size_t nw = walls_.size();
   part_block_sums_.assign(nb, Sums{});
   part_block_loads_.assign(nb * nw, WallLoad{});
+  part_block_mesh_forces_.resize(nb);
   const double dt = p_.step_s;
   const k::Vec3 grav = p_.gravity_mps2;
 #pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     WallLoad* loads = part_block_loads_.data() + b * nw;
+    std::vector<MeshForce>& mesh_forces = part_block_mesh_forces_[b];
+    mesh_forces.clear();
     const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
     for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
       const double m = q.mass_kg[i];
@@ -317,7 +352,7 @@ void Simulation::particle_pass(bool kick) {
         f -= jside_[e].force_on_i_n;
         t += jside_[e].torque_on_j_nm;
       }
-      if (nw > 0) wall_forces(i, f, t, s, loads);
+      if (nw > 0) wall_forces(i, f, t, s, loads, mesh_forces);
       q.fx_n[i] = f.x; q.fy_n[i] = f.y; q.fz_n[i] = f.z;
       q.tx_nm[i] = t.x; q.ty_nm[i] = t.y; q.tz_nm[i] = t.z;
       if (kick) {
@@ -336,7 +371,8 @@ void Simulation::particle_pass(bool kick) {
 
 // Contacts of particle i with the walls: adds their force and torque to f
 // and t, their energies to s and their loads (on the walls) to loads.
-void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads) {
+void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads,
+                             std::vector<MeshForce>& mesh_forces) {
   const Particles& q = parts_;
   const double m = q.mass_kg[i], r = q.radius_m[i], dt = p_.step_s;
   const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
@@ -364,7 +400,7 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
     const double lever = r - 0.5 * hit.geom.overlap_m;
     const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
-    const k::Vec3 v_wall = wall.motion.velocity_at(cpt);
+    const k::Vec3 v_wall = wall.velocity_at(cpt, hit.element);
     const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
     const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
     const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
@@ -378,6 +414,15 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     L.torque_nm[0] += tw.x; L.torque_nm[1] += tw.y; L.torque_nm[2] += tw.z;
     s.add(o);
     s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
+    if (wall.deformable) {  // the force goes back to the triangle's vertices
+      const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
+      const std::array<double, 3> wgt =
+          barycentric_weights(cpt, wall.vertices_m[static_cast<std::size_t>(tri[0])],
+                              wall.vertices_m[static_cast<std::size_t>(tri[1])],
+                              wall.vertices_m[static_cast<std::size_t>(tri[2])]);
+      mesh_forces.push_back(MeshForce{static_cast<std::uint32_t>(hit.wall), static_cast<std::uint32_t>(hit.element),
+                                      wgt, -1.0 * o.force_n});
+    }
   }
   for (int h = 0; h < kWallSlots; ++h) slots[h] = h < nh ? next[h] : WallSlot{};
 }
@@ -412,6 +457,32 @@ void Simulation::reduce() {
     }
     last_loads_[w] = L;
   }
+  // Deformable meshes: contact forces to the vertices, in block order.
+  for (std::size_t w = 0; w < nw; ++w)
+    if (walls_[w].deformable) std::fill(mesh_node_forces_[w].begin(), mesh_node_forces_[w].end(), k::Vec3{});
+  for (const std::vector<MeshForce>& list : part_block_mesh_forces_)
+    for (const MeshForce& mf : list) {
+      const auto& tri = walls_[mf.wall].triangles[mf.triangle];
+      std::vector<k::Vec3>& nodes = mesh_node_forces_[mf.wall];
+      for (int c = 0; c < 3; ++c)
+        nodes[static_cast<std::size_t>(tri[static_cast<std::size_t>(c)])] += mf.weights[static_cast<std::size_t>(c)] * mf.force_on_wall_n;
+    }
+}
+
+void Simulation::set_wall_pose(std::size_t wall, k::Vec3 axis_point_m, double angle_rad, k::Vec3 velocity_mps,
+                               double omega_radps) {
+  Wall& w = walls_.at(wall);
+  if (!w.motion.driven) throw std::logic_error("Simulation::set_wall_pose: wall '" + w.name + "' is not driven");
+  w.motion.set_pose(axis_point_m, angle_rad, velocity_mps, omega_radps);
+}
+
+void Simulation::set_mesh_nodes(std::size_t wall, const std::vector<k::Vec3>& positions_m,
+                                const std::vector<k::Vec3>& velocities_mps) {
+  Wall& w = walls_.at(wall);
+  if (!w.deformable || positions_m.size() != w.vertices_m.size() || velocities_mps.size() != w.vertices_m.size())
+    throw std::logic_error("Simulation::set_mesh_nodes: wall '" + w.name + "' is not deformable or sizes differ");
+  w.vertices_m = positions_m;
+  w.vertex_velocities_mps = velocities_mps;
 }
 
 EnergyLedger Simulation::energy() const {

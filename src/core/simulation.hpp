@@ -12,6 +12,7 @@
 //   6. energy and wall-load sums reduced in fixed blocks, in block order
 // Every reduction and every list has an order fixed by the data, never by
 // the threads, so a run is bitwise identical at any thread count.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -72,6 +73,20 @@ public:
   // Recomputes forces at the current state (after tests edit particles).
   void refresh();
 
+  // Coupling to bodies outside the DEM (the wheel's rig and carcass). Before
+  // step(), the caller sets the pose of each driven wall and the vertices of
+  // each deformable mesh at the step's end time; after it, it reads the
+  // loads (sample().wall_loads) and the forces on the mesh vertices.
+  void set_wall_pose(std::size_t wall, k::Vec3 axis_point_m, double angle_rad, k::Vec3 velocity_mps,
+                     double omega_radps);
+  void set_mesh_nodes(std::size_t wall, const std::vector<k::Vec3>& positions_m,
+                      const std::vector<k::Vec3>& velocities_mps);
+  // Force the particles exert on each vertex of a deformable mesh in the last
+  // force evaluation, lab frame (empty for other walls).
+  const std::vector<k::Vec3>& mesh_node_forces(std::size_t wall) const { return mesh_node_forces_.at(wall); }
+  // The walls' loads of the last force evaluation (sample() without the O(N) energy sums).
+  const std::vector<WallLoad>& wall_loads() const { return last_loads_; }
+
 private:
   struct PairForce {  // what pair k applies to its particle j (i's side is summed at once)
     k::Vec3 force_on_i_n, torque_on_j_nm;
@@ -82,6 +97,25 @@ private:
     k::RollingHistory rolling;
   };
   static constexpr int kWallSlots = 6;
+  struct MeshForce {  // a contact force on a deformable mesh, to be shared by its vertices
+    std::uint32_t wall, triangle;
+    std::array<double, 3> weights;
+    k::Vec3 force_on_wall_n;
+  };
+  // Reference frames of the rebuild test: the lab, then the motion of up to
+  // three moving walls (their pose at the last build, to map positions then
+  // to positions now as if carried by the wall).
+  static constexpr std::size_t kMaxFrames = 4;
+  struct FramePose { k::Vec3 axis_point_m; double angle_rad = 0; };
+  struct FrameMap {
+    k::Vec3 from, to;
+    double rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    k::Vec3 apply(k::Vec3 p) const {
+      const k::Vec3 r = p - from;
+      return to + k::Vec3{rot[0] * r.x + rot[1] * r.y + rot[2] * r.z, rot[3] * r.x + rot[4] * r.y + rot[5] * r.z,
+                          rot[6] * r.x + rot[7] * r.y + rot[8] * r.z};
+    }
+  };
   struct Sums {       // one block's contributions to the step totals
     double elastic_n = 0, elastic_t = 0, elastic_r = 0;
     double diss_n = 0, diss_t = 0, diss_f = 0, diss_r = 0, work_walls = 0, work_stiffness = 0;
@@ -100,7 +134,10 @@ private:
   void rebuild();
   void pair_forces();
   void particle_pass(bool kick);
-  void wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads);
+  void wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads,
+                   std::vector<MeshForce>& mesh_forces);
+  FrameMap frame_map(std::size_t f) const;
+  double mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m) const;
   void reduce();
 
   Particles parts_;
@@ -125,8 +162,11 @@ private:
   std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
   MeshCandidates mesh_cand_;
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
-  double build_time_s_ = 0;
-  std::vector<RigidRotation> frames_;           // reference motions for the rebuild test
+  std::vector<int> frame_wall_;                 // -1: the lab; else the wall whose motion it is
+  std::vector<FramePose> frame_build_;
+  std::vector<std::vector<k::Vec3>> mesh_build_vertices_;  // per wall (meshes): vertices at the last build
+  std::vector<std::vector<k::Vec3>> mesh_node_forces_;     // per wall (deformable meshes)
+  std::vector<std::vector<MeshForce>> part_block_mesh_forces_;
   std::int64_t builds_ = 0;
   bool any_mesh_ = false;
   double rmax_m_ = 0;

@@ -12,18 +12,35 @@ k::Vec3 unit(k::Vec3 v) { return (1.0 / k::norm(v)) * v; }
 }  // namespace
 
 void Wall::place(double t_s) {
-  point_m = motion.place_point(point0_m, t_s);
-  direction = motion.rotate_vector(direction0, t_s);
-  for (std::size_t i = 0; i < vertices0_m.size(); ++i)
-    vertices_m[i] = motion.place_point(vertices0_m[i], t_s);
+  motion.advance_to(t_s);
+  point_m = motion.place_point(point0_m);
+  direction = motion.rotate_vector(direction0);
+  if (deformable) return;
+  for (std::size_t i = 0; i < vertices0_m.size(); ++i) vertices_m[i] = motion.place_point(vertices0_m[i]);
 }
 
-double Wall::max_displacement_m(double t0_s, double t1_s) const {
-  if (motion.omega_radps == 0.0) return 0.0;
-  // A point at distance rho from the axis moves by the chord 2 rho sin(dtheta/2).
-  const double dth = std::fabs(motion.omega_radps * (t1_s - t0_s));
-  const double chord = 2.0 * std::sin(std::min(dth, 3.14159265358979323846) / 2.0);
-  return chord * max_vertex_distance_from_axis_m;
+k::Vec3 Wall::velocity_at(k::Vec3 p, int element) const {
+  if (!deformable) return motion.velocity_at(p);
+  const auto& tri = triangles[static_cast<std::size_t>(element)];
+  const auto a = static_cast<std::size_t>(tri[0]), b = static_cast<std::size_t>(tri[1]),
+             c = static_cast<std::size_t>(tri[2]);
+  const std::array<double, 3> wgt = barycentric_weights(p, vertices_m[a], vertices_m[b], vertices_m[c]);
+  return wgt[0] * vertex_velocities_mps[a] + wgt[1] * vertex_velocities_mps[b] + wgt[2] * vertex_velocities_mps[c];
+}
+
+std::array<double, 3> barycentric_weights(k::Vec3 p, k::Vec3 a, k::Vec3 b, k::Vec3 c) {
+  const k::Vec3 e0 = b - a, e1 = c - a, d = p - a;
+  const double d00 = k::dot(e0, e0), d01 = k::dot(e0, e1), d11 = k::dot(e1, e1);
+  const double d20 = k::dot(d, e0), d21 = k::dot(d, e1);
+  const double den = d00 * d11 - d01 * d01;
+  if (!(den > 0.0)) return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};  // degenerate: share evenly
+  double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
+  // The closest point of a sphere contact lies in the triangle; clamp the
+  // round-off (and an edge point's tiny excursion) so no weight is negative.
+  v = std::clamp(v, 0.0, 1.0);
+  w = std::clamp(w, 0.0, 1.0);
+  if (v + w > 1.0) { const double s = v + w; v /= s; w /= s; }
+  return {1.0 - v - w, v, w};
 }
 
 std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleMesh>& meshes,
@@ -37,48 +54,35 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
     const auto it = std::find(material_names.begin(), material_names.end(), wc.material);
     if (it == material_names.end()) throw std::invalid_argument("wall material not found: " + wc.material);
     w.material = static_cast<int>(it - material_names.begin());
-    w.motion.axis_point_m = v3(wc.motion.axis_point_m);
+    w.motion.axis_point0_m = v3(wc.motion.axis_point_m);
+    w.motion.axis_point_m = w.motion.axis_point0_m;
     w.motion.axis = unit(v3(wc.motion.axis));
     w.motion.omega_radps = wc.motion.rpm * 2.0 * 3.14159265358979323846 / 60.0;
     w.point0_m = v3(wc.point_m);
-    auto farthest = [&](k::Vec3 p) {  // distance of a point from the motion axis
-      const k::Vec3 rel = p - w.motion.axis_point_m;
-      return k::norm(rel - k::dot(rel, w.motion.axis) * w.motion.axis);
-    };
     switch (wc.kind) {
       case WallKind::plane:
       case WallKind::disc:
         w.direction0 = unit(v3(wc.normal));
         w.radius_m = wc.disc_radius_m;
-        // A plane is unbounded; a rotating plane's points move without bound,
-        // so the rebuild bound uses the disc radius (or infinity for a plane
-        // whose normal is not the rotation axis).
-        if (wc.kind == WallKind::disc) {
-          w.max_vertex_distance_from_axis_m = farthest(w.point0_m) + wc.disc_radius_m;
-        } else if (w.motion.omega_radps != 0.0 &&
-                   std::fabs(std::fabs(k::dot(w.direction0, w.motion.axis)) - 1.0) > 1e-12) {
+        // A plane is unbounded: rotating about anything but its normal, its
+        // points would move without bound.
+        if (wc.kind == WallKind::plane && w.motion.omega_radps != 0.0 &&
+            std::fabs(std::fabs(k::dot(w.direction0, w.motion.axis)) - 1.0) > 1e-12)
           throw std::invalid_argument("wall '" + wc.name + "': a rotating unbounded plane must rotate about its normal");
-        }
         break;
       case WallKind::cylinder:
         w.direction0 = unit(v3(wc.axis));
         w.radius_m = wc.radius_m;
         w.half_length_m = 0.5 * wc.length_m;
-        w.max_vertex_distance_from_axis_m = farthest(w.point0_m) + wc.radius_m + w.half_length_m;
         break;
       case WallKind::mesh: {
         const TriangleMesh& m = meshes.at(mesh_index++);
-        for (const auto& v : m.vertices_m) {
-          w.vertices0_m.push_back(v3(v));
-          w.max_vertex_distance_from_axis_m = std::max(w.max_vertex_distance_from_axis_m, farthest(w.vertices0_m.back()));
-        }
+        for (const auto& v : m.vertices_m) w.vertices0_m.push_back(v3(v));
         w.triangles = m.triangles;
         w.vertices_m = w.vertices0_m;
         break;
       }
     }
-    // A plane rotating about its own normal does not move at all.
-    if (wc.kind == WallKind::plane) w.max_vertex_distance_from_axis_m = 0.0;
     w.place(0.0);
     walls.push_back(std::move(w));
   }

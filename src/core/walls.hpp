@@ -1,8 +1,11 @@
 #pragma once
 // Walls: planes, discs, cylinders (analytic) and triangle meshes, each with a
-// prescribed rigid rotation. Geometry is kept at t = 0 (body frame) and placed
-// at the current time each step. Meshes keep, per particle, the triangles
-// within reach (radius + skin) found at the last neighbour build.
+// rigid motion (prescribed rotation, or a pose driven from outside, e.g. by
+// the wheel's rig). Geometry is kept at t = 0 (body frame) and placed at the
+// current pose each step. A deformable mesh (the wheel's carcass) has its
+// vertices and their velocities set from outside every step instead; the
+// forces of its contacts go back to its vertices. Meshes keep, per particle,
+// the triangles within reach (radius + skin) found at the last neighbour build.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -25,16 +28,28 @@ struct Wall {
   double radius_m = 0, half_length_m = 0;  // cylinder radius / half length; disc radius
   std::vector<k::Vec3> vertices0_m;        // mesh
   std::vector<std::array<int, 3>> triangles;
-  double max_vertex_distance_from_axis_m = 0;
   // Current pose.
   k::Vec3 point_m, direction;
   std::vector<k::Vec3> vertices_m;
+  // Deformable mesh: vertex velocities (lab frame), set with the vertices.
+  // The contact point's velocity is interpolated from them; motion then only
+  // supplies the wall's angular velocity (for rolling resistance) and the
+  // reference frame of the rebuild test.
+  bool deformable = false;
+  std::vector<k::Vec3> vertex_velocities_mps;
 
-  void place(double t_s);   // updates the current pose
-  // Upper bound of how far any material point of the wall has moved between
-  // times t0 and t1 (for the neighbour rebuild criterion).
-  double max_displacement_m(double t0_s, double t1_s) const;
+  // Updates the current pose: a prescribed motion to time t, a driven one as
+  // last set; a deformable mesh keeps the vertices it was given.
+  void place(double t_s);
+  // Velocity of the wall's material point at p on element `element` (a
+  // deformable mesh interpolates its vertices' velocities).
+  k::Vec3 velocity_at(k::Vec3 p, int element) const;
 };
+
+// Barycentric coordinates of p (a point on or near triangle abc) projected
+// onto the triangle's plane, clamped to the triangle: the weights by which a
+// contact force at p is shared among the three vertices.
+std::array<double, 3> barycentric_weights(k::Vec3 p, k::Vec3 a, k::Vec3 b, k::Vec3 c);
 
 // Builds the walls of a config; meshes[i] is the mesh of the i-th mesh wall.
 std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleMesh>& meshes,

@@ -46,29 +46,10 @@ double butter_magnitude_analytic(int order, double cutoff_hz, double fs_hz, doub
   return 1.0 / std::sqrt(1.0 + std::pow(r, 2.0 * order));
 }
 
-namespace {
-
-// Filters in place with per-section DF-II-transposed states s (2 per section).
-void run(const Sos& sos, std::vector<double>& x, std::vector<double>& s) {
-  for (double& v : x) {
-    double u = v;
-    for (std::size_t j = 0; j < sos.size(); ++j) {
-      const auto& q = sos[j];
-      double& s1 = s[2 * j];
-      double& s2 = s[2 * j + 1];
-      const double y = q.b0 * u + s1;
-      s1 = q.b1 * u - q.a1 * y + s2;
-      s2 = q.b2 * u - q.a2 * y;
-      u = y;
-    }
-    v = u;
-  }
-}
-
 // Steady-state section states for a unit step input (scipy.signal.sosfilt_zi):
 // each section has unit DC gain, so its input and output are both 1 in steady
 // state, and the DF-II-T states follow from y = x = 1.
-std::vector<double> unit_step_states(const Sos& sos) {
+std::vector<double> sos_unit_step_states(const Sos& sos) {
   std::vector<double> s(2 * sos.size());
   double in = 1.0;  // steady input of section j: product of the DC gains before it
   for (std::size_t j = 0; j < sos.size(); ++j) {
@@ -80,6 +61,27 @@ std::vector<double> unit_step_states(const Sos& sos) {
     in = out;
   }
   return s;
+}
+
+double sosfilt_sample(const Sos& sos, double x, std::vector<double>& state) {
+  double u = x;
+  for (std::size_t j = 0; j < sos.size(); ++j) {
+    const auto& q = sos[j];
+    double& s1 = state[2 * j];
+    double& s2 = state[2 * j + 1];
+    const double y = q.b0 * u + s1;
+    s1 = q.b1 * u - q.a1 * y + s2;
+    s2 = q.b2 * u - q.a2 * y;
+    u = y;
+  }
+  return u;
+}
+
+namespace {
+
+// Filters in place with per-section DF-II-transposed states s (2 per section).
+void run(const Sos& sos, std::vector<double>& x, std::vector<double>& s) {
+  for (double& v : x) v = sosfilt_sample(sos, v, s);
 }
 
 }  // namespace
@@ -112,7 +114,7 @@ std::vector<double> sosfiltfilt(const Sos& sos, const std::vector<double>& x) {
   for (std::size_t i = pad; i >= 1; --i) e.push_back(2.0 * x[0] - x[i]);
   e.insert(e.end(), x.begin(), x.end());
   for (std::size_t i = 1; i <= pad; ++i) e.push_back(2.0 * x[n - 1] - x[n - 1 - i]);
-  const auto zi = unit_step_states(sos);
+  const auto zi = sos_unit_step_states(sos);
   auto s = zi;
   for (double& v : s) v *= e.front();
   run(sos, e, s);

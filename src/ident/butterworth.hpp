@@ -34,6 +34,12 @@ double butter_magnitude_analytic(int order, double cutoff_hz, double fs_hz, doub
 
 // Causal filtering, zero initial state (direct form II transposed per section).
 std::vector<double> sosfilt(const Sos& sos, const std::vector<double>& x);
+// One sample of a causal stream: state holds 2 values per section (DF-II-T),
+// zero to start; returns the filtered sample.
+double sosfilt_sample(const Sos& sos, double x, std::vector<double>& state);
+// Section states of a steady unit input (scipy.signal.sosfilt_zi): scaled by
+// x, they start a stream at a steady input x with no transient.
+std::vector<double> sos_unit_step_states(const Sos& sos);
 
 // Zero-phase filter: forward, then backward, so the phase cancels and the
 // magnitude is |H|^2. Edges as scipy.signal.sosfiltfilt's default: odd

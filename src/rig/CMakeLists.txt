@@ -1,7 +1,7 @@
 # The Bullet rig (suspension arm, hub motor): only this library sees Bullet.
 #
-# Debian ships Bullet twice: float (libBulletDynamics.so, what FindBullet and
-# the top-level pfw_bullet target give) and double (libBulletDynamics-float64.so,
+# Debian ships Bullet twice: float (libBulletDynamics.so, what FindBullet
+# gives) and double (libBulletDynamics-float64.so,
 # BulletConfig-float64.cmake, bullet-float64.pc: -DBT_USE_DOUBLE_PRECISION).
 # The rig needs double (docs/rig.md), so it links the float64 build, with the
 # define that matches it, and nothing links both (their symbols would clash).

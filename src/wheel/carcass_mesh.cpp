@@ -23,6 +23,8 @@ CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
   m.arc_radius_m = rho;
   m.arc_half_angle_rad = phi_max;
   const int na = g.segments_around, nm = g.segments_meridian;
+  m.around = na;
+  m.meridian_segments = nm;
   const double pi = 3.14159265358979323846;
   for (int im = 0; im <= nm; ++im) {
     const double phi = -phi_max + 2.0 * phi_max * im / nm;

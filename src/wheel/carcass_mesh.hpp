@@ -28,6 +28,7 @@ struct CarcassGeometry {
 };
 
 struct CarcassMesh {
+  int around = 0, meridian_segments = 0;        // node (im, ia) is im * around + ia, im = 0..meridian_segments
   std::vector<k::Vec3> nodes_m;
   std::vector<std::uint8_t> on_bead;            // 1 for the nodes clamped to the rim
   std::vector<std::array<std::uint32_t, 2>> links;
@@ -37,8 +38,8 @@ struct CarcassMesh {
   // rho, half angle phi_max (bead at phi = +-phi_max, tread at 0).
   double arc_centre_radius_m = 0, arc_radius_m = 0, arc_half_angle_rad = 0;
   double developed_width_m() const { return 2.0 * arc_radius_m * arc_half_angle_rad; }
-  std::uint32_t node(int meridian, int around, int n_around) const {
-    return static_cast<std::uint32_t>(meridian * n_around + around);
+  std::uint32_t node(int meridian, int index_around, int n_around) const {
+    return static_cast<std::uint32_t>(meridian * n_around + index_around);
   }
 };
 

@@ -36,13 +36,37 @@ void ChainmailNet::set_link_law(double stiffness_n_per_m, double damping_ns_per_
 }
 
 double ChainmailNet::stable_step_s() const {
-  double m_min = 1e300;
-  for (double m : mass_) m_min = std::min(m_min, m);
-  return k_ > 0.0 ? 2.0 * std::sqrt(m_min / (2.0 * k_)) : 1e300;
+  std::vector<double> row(x_.size(), 0.0);
+  for (const ChainmailLink& L : links_) {
+    const double kk = k_ * (1.0 / mass_[L.a] + 1.0 / mass_[L.b]);
+    row[L.a] += kk;
+    row[L.b] += kk;
+  }
+  double w2 = 0.0;
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (!fixed_[i]) w2 = std::max(w2, row[i]);
+  return w2 > 0.0 ? 2.0 / std::sqrt(w2) : 1e300;
 }
 
-void ChainmailNet::compute_forces(k::Vec3 gravity_mps2) {
-  for (std::size_t i = 0; i < x_.size(); ++i) f_[i] = mass_[i] * gravity_mps2 + ext_[i];
+void ChainmailNet::set_fixed_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps) {
+  if (!fixed_[node]) return;
+  // The forces of the last evaluation stay: the next step's first half kick
+  // must use them (the state at the start of the step), and its force
+  // evaluation after the drift sees the node where it is now set. Marking
+  // them stale would re-evaluate them with the fixed nodes already moved on,
+  // a force that leads the motion, and pumps energy into the net.
+  x_[node] = x_m;
+  v_[node] = v_mps;
+}
+
+void ChainmailNet::set_node_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps) {
+  x_[node] = x_m;
+  v_[node] = v_mps;
+  forces_ready_ = false;
+}
+
+void ChainmailNet::compute_forces(k::Vec3 gravity_mps2, double dt_s) {
+  for (std::size_t i = 0; i < x_.size(); ++i) f_[i] = (fixed_[i] ? k::Vec3{} : mass_[i] * gravity_mps2) + ext_[i];
   elastic_j_ = 0.0;
   damping_power_w_ = 0.0;
   // Serial over links in order: deterministic. (A parallel version would
@@ -56,27 +80,38 @@ void ChainmailNet::compute_forces(k::Vec3 gravity_mps2) {
     elastic_j_ += lf.elastic_j;
     damping_power_w_ += lf.damping_power_w;
   }
+  if (hook_) hook_(x_, v_, f_, dt_s);
   forces_ready_ = true;
 }
 
-void ChainmailNet::step(double dt_s, k::Vec3 gravity_mps2) {
-  if (!forces_ready_) compute_forces(gravity_mps2);
-  const double p_before = damping_power_w_;
+void ChainmailNet::first_half(double dt_s, k::Vec3 gravity_mps2) {
+  if (!forces_ready_) compute_forces(gravity_mps2, 0.0);
+  damping_power_before_w_ = damping_power_w_;
   for (std::size_t i = 0; i < x_.size(); ++i) {
-    if (fixed_[i]) { v_[i] = {}; continue; }
+    if (fixed_[i]) continue;  // follows its prescribed state
     const double im = 1.0 / mass_[i];
     v_[i] = {k::half_kick(v_[i].x, f_[i].x * im, dt_s), k::half_kick(v_[i].y, f_[i].y * im, dt_s),
              k::half_kick(v_[i].z, f_[i].z * im, dt_s)};
     x_[i] = {k::drift(x_[i].x, v_[i].x, dt_s), k::drift(x_[i].y, v_[i].y, dt_s), k::drift(x_[i].z, v_[i].z, dt_s)};
   }
-  compute_forces(gravity_mps2);
+}
+
+void ChainmailNet::second_half(double dt_s, k::Vec3 gravity_mps2) {
+  compute_forces(gravity_mps2, dt_s);
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (fixed_[i]) continue;
     const double im = 1.0 / mass_[i];
     v_[i] = {k::half_kick(v_[i].x, f_[i].x * im, dt_s), k::half_kick(v_[i].y, f_[i].y * im, dt_s),
              k::half_kick(v_[i].z, f_[i].z * im, dt_s)};
   }
-  dissipated_j_ += 0.5 * (p_before + damping_power_w_) * dt_s;  // trapezoid over the step
+  dissipated_j_ += 0.5 * (damping_power_before_w_ + damping_power_w_) * dt_s;  // trapezoid over the step
+}
+
+double ChainmailNet::potential_energy_j(k::Vec3 gravity_mps2) const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (!fixed_[i]) e -= mass_[i] * k::dot(gravity_mps2, x_[i]);
+  return e;
 }
 
 double ChainmailNet::total_mass_kg() const {
@@ -87,7 +122,8 @@ double ChainmailNet::total_mass_kg() const {
 
 double ChainmailNet::kinetic_energy_j() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < x_.size(); ++i) e += 0.5 * mass_[i] * k::norm2(v_[i]);
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (!fixed_[i]) e += 0.5 * mass_[i] * k::norm2(v_[i]);
   return e;
 }
 

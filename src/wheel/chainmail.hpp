@@ -6,6 +6,7 @@
 // its own, integrated by velocity Verlet; the coupling to the spheres and the
 // rim comes with the wheel.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "pfw/kernels/vec3.hpp"
@@ -27,11 +28,18 @@ public:
   void set_link_law(double stiffness_n_per_m, double damping_ns_per_m);
 
   // One velocity Verlet step under gravity (and the external forces set with
-  // set_external_force, e.g. from sphere contacts).
-  void step(double dt_s, k::Vec3 gravity_mps2);
+  // set_external_force, e.g. from sphere contacts): first_half (half kick
+  // with the forces of the last evaluation, drift), then, with the fixed
+  // nodes and the external forces set for the step's end, second_half
+  // (forces at the new state, half kick). A coupled caller (the wheel) does
+  // its own work between the two.
+  void step(double dt_s, k::Vec3 gravity_mps2) { first_half(dt_s, gravity_mps2); second_half(dt_s, gravity_mps2); }
+  void first_half(double dt_s, k::Vec3 gravity_mps2);
+  void second_half(double dt_s, k::Vec3 gravity_mps2);
 
-  // Largest step for which the stiffest link stays stable: 2 sqrt(m_min / (2 k))
-  // (two nodes of mass m on a spring: omega = sqrt(2 k / m)).
+  // Largest step for which the links stay stable: 2 / omega_max with the
+  // Gershgorin bound omega_max^2 <= max over free nodes of sum over its links
+  // of k (1/m_a + 1/m_b) (exact for two nodes on one link: 2 k / m).
   double stable_step_s() const;
 
   std::size_t nodes() const { return x_.size(); }
@@ -45,19 +53,39 @@ public:
   double elastic_energy_j() const { return elastic_j_; }
   double dissipated_j() const { return dissipated_j_; }
   void set_external_force(std::uint32_t node, k::Vec3 f_n) { ext_[node] = f_n; forces_ready_ = false; }
+  void set_external_forces(const std::vector<k::Vec3>& f_n) { ext_ = f_n; forces_ready_ = false; }
+  // Prescribed state of a fixed node at the end of the coming step (ignored
+  // for free nodes).
+  void set_fixed_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps);
+  // Sets any node's state (an initial condition) and whether it is fixed.
+  void set_node_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps);
+  void set_fixed(std::uint32_t node, bool fixed) { fixed_[node] = fixed ? 1 : 0; forces_ready_ = false; }
+  bool is_fixed(std::uint32_t node) const { return fixed_[node] != 0; }
+  double node_mass_kg(std::uint32_t node) const { return mass_[node]; }
+  // Contact forces added at every force evaluation: hook(x, v, f, dt_s) adds
+  // to f; dt_s is the step the forces are for (0 at the first evaluation,
+  // which must not advance any contact history).
+  using ContactHook = std::function<void(const std::vector<k::Vec3>& x, const std::vector<k::Vec3>& v,
+                                         std::vector<k::Vec3>& f, double dt_s)>;
+  void set_contact_hook(ContactHook hook) { hook_ = std::move(hook); forces_ready_ = false; }
+  // Total force on each node at the last evaluation (for a fixed node: what
+  // the links, contacts and external forces put on it).
+  const std::vector<k::Vec3>& forces() const { return f_; }
+  double potential_energy_j(k::Vec3 gravity_mps2) const;  // -m g . x over the free nodes
   // For static solutions by dynamic relaxation (kinetic damping).
   void zero_velocities() { for (k::Vec3& v : v_) v = {}; }
 
 private:
-  void compute_forces(k::Vec3 gravity_mps2);
+  void compute_forces(k::Vec3 gravity_mps2, double dt_s);
 
   std::vector<k::Vec3> x_, v_, f_, ext_;
   std::vector<double> mass_;
   std::vector<std::uint8_t> fixed_;
   std::vector<ChainmailLink> links_;
   std::vector<double> tension_;
+  ContactHook hook_;
   double k_ = 0, c_ = 0;
-  double elastic_j_ = 0, dissipated_j_ = 0, damping_power_w_ = 0;
+  double elastic_j_ = 0, dissipated_j_ = 0, damping_power_w_ = 0, damping_power_before_w_ = 0;
   bool forces_ready_ = false;
 };
 

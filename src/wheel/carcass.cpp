@@ -1,0 +1,207 @@
+#include "wheel/carcass.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "pfw/kernels/contact_geometry.hpp"
+
+namespace pfw::wheel {
+
+namespace {
+constexpr k::Vec3 kAxle{0, 0, 1};
+// The node load at which the contact stiffness sets the step limit: a drop's
+// peak pad force (3.4 kN measured on the reduced wheel) over the ~10 nodes
+// of the patch. Hertz stiffness grows as the load^(1/3): a node at 5x this
+// load is 1.7x stiffer, 1.3x faster, inside the factor 2 of the limit.
+constexpr double kReferenceNodeLoadN = 400.0;
+
+k::Vec3 rotate_z(k::Vec3 v, double th) {
+  const double c = std::cos(th), s = std::sin(th);
+  return {c * v.x - s * v.y, s * v.x + c * v.y, v.z};
+}
+}  // namespace
+
+k::Vec3 RimPose::place(k::Vec3 p0) const { return centre_m + rotate_z(p0, angle_rad); }
+k::Vec3 RimPose::velocity_at(k::Vec3 p) const { return velocity_mps + omega_radps * k::cross(kAxle, p - centre_m); }
+
+Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_radius_m, const MaterialTable& mats,
+                 int carcass_material, int pad_material, int rim_material, double dem_step_s, k::Vec3 gravity_mps2,
+                 const RimPose& start)
+    : mesh_(mesh), rigid_(cfg.model == CarcassModel::rigid), node_radius_m_(cfg.node_contact_radius_m),
+      rim_radius_m_(rim_radius_m), bead_half_width_m_(cfg.bead_half_width_m), gravity_mps2_(gravity_mps2),
+      dem_step_s_(dem_step_s) {
+  // Link law: k from config, or the stiffest for which the net is stable at
+  // the DEM step with a factor of 2 (stable_step_s scales as 1 / sqrt(k)).
+  net_ = make_chainmail(mesh_, cfg.areal_density_kg_per_m2, 1.0, 0.0);
+  const double dt_unit_k = net_.stable_step_s();  // at k = 1 N/m
+  double k_link = cfg.link_stiffness_n_per_m;
+  if (k_link == 0.0) k_link = (dt_unit_k / (2.0 * dem_step_s)) * (dt_unit_k / (2.0 * dem_step_s));
+  const std::size_t nn = net_.nodes();
+  double m_min = 1e300;
+  node_mass_kg_.resize(nn);
+  for (std::size_t i = 0; i < nn; ++i) {
+    node_mass_kg_[i] = net_.node_mass_kg(static_cast<std::uint32_t>(i));
+    m_min = std::min(m_min, node_mass_kg_[i]);
+  }
+  link_stiffness_n_per_m_ = rigid_ ? 0.0 : k_link;
+  const double c_link = rigid_ ? 0.0 : cfg.link_damping_ratio * 2.0 * std::sqrt(k_link * m_min / 2.0);
+  net_.set_link_law(link_stiffness_n_per_m_, c_link);
+  if (!rigid_ && net_.stable_step_s() < dem_step_s)
+    throw std::invalid_argument("carcass.link_stiffness_n_per_m: the net is unstable at the DEM step (stable step " +
+                                std::to_string(net_.stable_step_s()) + " s < " + std::to_string(dem_step_s) + " s)");
+  // Rigid model: every node is carried by the rim. Either way the fixed
+  // nodes' mass is lumped into the rim (chainmail.hpp).
+  for (std::size_t i = 0; i < nn; ++i) {
+    const auto n = static_cast<std::uint32_t>(i);
+    if (rigid_) net_.set_fixed(n, true);
+    const k::Vec3 x = start.place(mesh_.nodes_m[i]);
+    net_.set_node_state(n, x, start.velocity_at(x));  // all start with the rim's motion
+    if (net_.is_fixed(n)) {
+      const k::Vec3 p = mesh_.nodes_m[i];
+      bead_mass_kg_ += node_mass_kg_[i];
+      bead_inertia_kgm2_ += node_mass_kg_[i] * (p.x * p.x + p.y * p.y);
+    }
+  }
+  // Contact coefficients of a node (a sphere of the ring size) on the pad
+  // and on the rim; the effective mass is the node's, set per contact.
+  pad_coeffs_ = mats.coeffs(carcass_material, pad_material, node_radius_m_, 1.0);
+  rim_coeffs_ = mats.coeffs(carcass_material, rim_material, node_radius_m_, 1.0);
+  pad_hist_.assign(nn, {});
+  rim_hist_.assign(nn, {});
+  pad_touch_.assign(nn, 0);
+  rim_touch_.assign(nn, 0);
+  step_limit_s_ = step_limit_s(mesh_, cfg, mats, carcass_material, pad_material, rim_material);
+  sub_pose_ = start;
+  net_.set_contact_hook([this](const std::vector<k::Vec3>& x, const std::vector<k::Vec3>& v, std::vector<k::Vec3>& f,
+                               double dt) { contacts(x, v, f, dt); });
+}
+
+double Carcass::step_limit_s(const CarcassMesh& mesh, const CarcassConfig& cfg, const MaterialTable& mats,
+                             int carcass_material, int pad_material, int rim_material) {
+  if (cfg.model == CarcassModel::rigid) return 1e300;
+  const ChainmailNet net = make_chainmail(mesh, cfg.areal_density_kg_per_m2, 1.0, 0.0);
+  double m_min = 1e300;
+  for (std::size_t i = 0; i < net.nodes(); ++i)
+    if (!net.is_fixed(static_cast<std::uint32_t>(i))) m_min = std::min(m_min, net.node_mass_kg(static_cast<std::uint32_t>(i)));
+  const double r = cfg.node_contact_radius_m;
+  const double w_ref_n = kReferenceNodeLoadN;
+  double limit = 1e300;
+  for (int other : {pad_material, rim_material}) {
+    const double e_eff = mats.pair(carcass_material, other).e_eff_pa;
+    const double delta = std::pow(w_ref_n / ((4.0 / 3.0) * e_eff * std::sqrt(r)), 2.0 / 3.0);
+    const double stiffness = 2.0 * e_eff * std::sqrt(r * delta);
+    limit = std::min(limit, 0.5 * 2.0 / std::sqrt(stiffness / m_min));
+  }
+  return limit;
+}
+
+void Carcass::contacts(const std::vector<k::Vec3>& x, const std::vector<k::Vec3>& v, std::vector<k::Vec3>& f,
+                       double dt) {
+  contact_elastic_j_ = 0.0;
+  pad_force_n_ = 0.0;
+  pad_contacts_ = 0;
+  k::Vec3 rim_f{};
+  double rim_t = 0.0;
+  const RimPose& rim = sub_pose_;
+  auto account = [&](const k::ContactOut& o) {
+    contact_elastic_j_ += o.elastic_normal_j + o.elastic_tangential_j;
+    contact_dissipated_j_ += o.dissipated_normal_j + o.dissipated_tangential_damping_j + o.dissipated_friction_j;
+    contact_stiffness_work_j_ += o.stiffness_work_j;
+  };
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto n = static_cast<std::uint32_t>(i);
+    const bool fixed = net_.is_fixed(n);
+    // The pad.
+    if (pad_.present) {
+      const double overlap = node_radius_m_ - (x[i].y - pad_.y_m);
+      if (overlap > 0.0) {
+        if (!pad_touch_[i]) { pad_hist_[i] = {}; pad_touch_[i] = 1; }
+        k::ContactCoeffs c = pad_coeffs_;
+        c.m_eff_kg = node_mass_kg_[i];
+        const k::ContactGeom g{overlap, {0, 1, 0}};
+        const k::ContactOut o = k::contact_response(g, v[i], {}, c, pad_hist_[i], nullptr, dt);
+        f[i] += o.force_n;
+        pad_force_n_ += o.force_n.y;
+        ++pad_contacts_;
+        account(o);
+      } else {
+        pad_touch_[i] = 0;
+      }
+    }
+    // The rim, for the free nodes within its width (the beads are on it).
+    if (!fixed) {
+      const k::Vec3 rel = x[i] - rim.centre_m;
+      const double rho = std::hypot(rel.x, rel.y);
+      const double overlap = rim_radius_m_ + node_radius_m_ - rho;
+      if (overlap > 0.0 && std::fabs(rel.z) <= bead_half_width_m_ && rho > 0.0) {
+        if (!rim_touch_[i]) { rim_hist_[i] = {}; rim_touch_[i] = 1; }
+        k::ContactCoeffs c = rim_coeffs_;
+        c.m_eff_kg = node_mass_kg_[i];
+        const k::Vec3 normal{rel.x / rho, rel.y / rho, 0.0};
+        const k::Vec3 cpt = x[i] - (node_radius_m_ - 0.5 * overlap) * normal;
+        const k::ContactGeom g{overlap, normal};
+        const k::ContactOut o = k::contact_response(g, v[i] - rim.velocity_at(cpt), {}, c, rim_hist_[i], nullptr, dt);
+        f[i] += o.force_n;
+        rim_f -= o.force_n;
+        rim_t -= k::cross(cpt - rim.centre_m, o.force_n).z;
+        account(o);
+      } else {
+        rim_touch_[i] = 0;
+      }
+    }
+  }
+  // What the net puts on the fixed nodes (links, contacts) is the beads'
+  // load on the rim. f of a fixed node is complete here: links and
+  // contacts are in, and it carries no gravity (chainmail.hpp).
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (net_.is_fixed(static_cast<std::uint32_t>(i))) {
+      rim_f += f[i];
+      rim_t += k::cross(x[i] - rim.centre_m, f[i]).z;
+    }
+  rim_force_n_ = rim_f;
+  rim_torque_nm_ = rim_t;
+}
+
+void Carcass::begin_step(const RimPose& pose, const Pad& pad) {
+  pad_ = pad;
+  x_start_ = net_.positions();
+  f_start_ = f_spheres_;
+  sub_pose_ = pose;
+  for (std::size_t i = 0; i < net_.nodes(); ++i) {
+    const auto n = static_cast<std::uint32_t>(i);
+    if (!net_.is_fixed(n)) continue;
+    const k::Vec3 x = pose.place(mesh_.nodes_m[i]);
+    net_.set_fixed_state(n, x, pose.velocity_at(x));
+  }
+  net_.first_half(dem_step_s_, gravity_mps2_);
+}
+
+void Carcass::end_step(const std::vector<k::Vec3>& sphere_forces_n) {
+  if (!sphere_forces_n.empty()) {
+    f_spheres_ = sphere_forces_n;
+    net_.set_external_forces(sphere_forces_n);
+  }
+  net_.second_half(dem_step_s_, gravity_mps2_);
+  // Work of the spheres on the free nodes over the step (trapezoid in force).
+  if (sphere_forces_n.empty() || f_start_.empty()) return;
+  const std::vector<k::Vec3>& x = net_.positions();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!net_.is_fixed(static_cast<std::uint32_t>(i)))
+      sphere_work_j_ += 0.5 * k::dot(f_start_[i] + sphere_forces_n[i], x[i] - x_start_[i]);
+}
+
+CarcassEnergy Carcass::energy() const {
+  CarcassEnergy e;
+  e.kinetic_j = net_.kinetic_energy_j();
+  e.potential_j = net_.potential_energy_j(gravity_mps2_);
+  e.elastic_links_j = net_.elastic_energy_j();
+  e.elastic_contacts_j = contact_elastic_j_;
+  e.dissipated_links_j = net_.dissipated_j();
+  e.dissipated_contacts_j = contact_dissipated_j_;
+  e.work_by_spheres_j = sphere_work_j_;
+  e.stiffness_work_j = contact_stiffness_work_j_;
+  return e;
+}
+
+}  // namespace pfw::wheel

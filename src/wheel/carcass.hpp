@@ -1,0 +1,125 @@
+#pragma once
+// The carcass in the drop test: the chainmail net (or, for the `rigid` model,
+// the same nodes carried by the rim), its contacts with the pad and the rim,
+// and the loads it passes to the rim through the beads.
+//
+// Coupling: one velocity Verlet step for the spheres, the net and the hub
+// together, every force of a step evaluated at the same state (docs/wheel.md):
+//   begin_step  the rig has moved the hub to t + dt; the beads follow it, the
+//               free nodes take their half kick (forces at t) and drift;
+//   (the DEM computes the spheres' forces at t + dt on the nodes then)
+//   end_step    links, pad and rim contacts at t + dt, plus the spheres'
+//               forces: the second half kick; the beads' load on the rim.
+// A single step for all (no substeps of the net under a held sphere force:
+// that multiple-time-step split pumps energy into the light nodes wherever a
+// stiff pad contact or a taut link rings near the DEM step, the known
+// resonance of impulse splitting). The DEM step is therefore limited by the
+// node's stiffest contact as well (step_limit_s), and the links' stiffness by
+// the step (0 in the config: the stiffest that is stable with a factor 2).
+#include <cstdint>
+#include <vector>
+
+#include "core/materials.hpp"
+#include "pfw/kernels/contact_law.hpp"
+#include "wheel/carcass_mesh.hpp"
+#include "wheel/chainmail.hpp"
+#include "wheel/wheel_config.hpp"
+
+namespace pfw::wheel {
+
+// The rim's pose: the hub centre, its angle about the axle (+z) from the
+// reference pose, and their rates. Lab frame.
+struct RimPose {
+  k::Vec3 centre_m, velocity_mps;
+  double angle_rad = 0, omega_radps = 0;
+  // Where a point given in the reference pose (hub at the origin, angle 0) is now.
+  k::Vec3 place(k::Vec3 p0) const;
+  k::Vec3 velocity_at(k::Vec3 p) const;
+};
+
+// The pad: a horizontal plane (normal +y) at height y_m; absent while held high.
+struct Pad {
+  bool present = false;
+  double y_m = 0;
+};
+
+// Energies of the carcass, J (kinetic and potential of the free nodes;
+// running integrals since the start).
+struct CarcassEnergy {
+  double kinetic_j = 0, potential_j = 0, elastic_links_j = 0, elastic_contacts_j = 0;
+  double dissipated_links_j = 0, dissipated_contacts_j = 0;
+  double work_by_spheres_j = 0;   // work of the spheres' forces on the free nodes
+  double stiffness_work_j = 0;    // the Mindlin springs' own imbalance in pad and rim contacts (diagnostics.hpp)
+};
+
+class Carcass {
+public:
+  // mats: the run's material table; the material indices of carcass, pad and rim.
+  Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_radius_m, const MaterialTable& mats,
+          int carcass_material, int pad_material, int rim_material, double dem_step_s, k::Vec3 gravity_mps2,
+          const RimPose& start);
+
+  // The two halves of a step (see above): begin_step with the rim's pose at
+  // the step's end, end_step with the spheres' forces on the nodes then (one
+  // per node, lab frame; empty for the rigid model).
+  void begin_step(const RimPose& pose, const Pad& pad);
+  void end_step(const std::vector<k::Vec3>& sphere_forces_n);
+  // The largest DEM step for which a free node's contact with the pad or the
+  // rim stays resolved (2 / omega with a factor of 2; omega of the lightest
+  // node on the contact's Hertz stiffness at a node load of 400 N, carcass.cpp).
+  // Infinite for the rigid model, whose nodes ride with the hub.
+  double step_limit_s() const { return step_limit_s_; }
+  // The step limit a carcass of this mesh and config would have (before one
+  // is built, to choose the DEM step).
+  static double step_limit_s(const CarcassMesh& mesh, const CarcassConfig& cfg, const MaterialTable& mats,
+                             int carcass_material, int pad_material, int rim_material);
+
+  const std::vector<k::Vec3>& positions() const { return net_.positions(); }
+  const std::vector<k::Vec3>& velocities() const { return net_.velocities(); }
+  double link_stiffness_n_per_m() const { return link_stiffness_n_per_m_; }
+  double total_mass_kg() const { return net_.total_mass_kg(); }
+  double bead_mass_kg() const { return bead_mass_kg_; }          // lumped into the rim
+  double bead_inertia_kgm2() const { return bead_inertia_kgm2_; }  // about the axle
+  bool rigid() const { return rigid_; }
+  // Loads on the rim at the last force evaluation: force at the hub centre
+  // and torque about the axle, from the beads and the nodes' contacts with
+  // the rim (and, for the rigid model, the pad).
+  k::Vec3 rim_force_n() const { return rim_force_n_; }
+  double rim_torque_nm() const { return rim_torque_nm_; }
+  // Vertical force of the pad on the carcass, N, and the pad contacts, at
+  // the last evaluation.
+  double pad_force_n() const { return pad_force_n_; }
+  int pad_contacts() const { return pad_contacts_; }
+  CarcassEnergy energy() const;
+  const std::vector<double>& link_tensions() const { return net_.tensions(); }
+  const CarcassMesh& mesh() const { return mesh_; }
+
+private:
+  void contacts(const std::vector<k::Vec3>& x, const std::vector<k::Vec3>& v, std::vector<k::Vec3>& f, double dt_s);
+
+  CarcassMesh mesh_;
+  ChainmailNet net_;
+  bool rigid_ = false;
+  double node_radius_m_, rim_radius_m_, bead_half_width_m_;
+  k::ContactCoeffs pad_coeffs_, rim_coeffs_;   // per unit node mass: m* set per node
+  std::vector<double> node_mass_kg_;
+  std::vector<k::ContactHistory> pad_hist_, rim_hist_;
+  std::vector<std::uint8_t> pad_touch_, rim_touch_;
+  k::Vec3 gravity_mps2_;
+  double dem_step_s_;
+  double link_stiffness_n_per_m_ = 0;
+  double bead_mass_kg_ = 0, bead_inertia_kgm2_ = 0;
+  // The rim's pose at the state being evaluated (read by the contact hook).
+  RimPose sub_pose_;
+  Pad pad_;
+  // Loads of the last force evaluation.
+  k::Vec3 rim_force_n_;
+  double rim_torque_nm_ = 0, pad_force_n_ = 0;
+  int pad_contacts_ = 0;
+  double step_limit_s_ = 1e300;
+  std::vector<k::Vec3> x_start_, f_start_;  // node positions and sphere forces at the step's start
+  std::vector<k::Vec3> f_spheres_;          // the spheres' forces of the last evaluation
+  double contact_elastic_j_ = 0, contact_dissipated_j_ = 0, contact_stiffness_work_j_ = 0, sphere_work_j_ = 0;
+};
+
+}  // namespace pfw::wheel

@@ -1,0 +1,113 @@
+#pragma once
+// The rolling drop test in silico: the wheel (spheres, carcass, rim) in the
+// DEM, the arm and hub in the rig, stepped together, through the sequence of
+// the thesis's test:
+//   hold   the arm pinned with the wheel clear of the pad, spinning at the
+//          set rpm, until the charge is steady (DropConfig: its kinetic energy
+//          in the rim frame, averaged over one revolution, changes by less
+//          than steady_tolerance between successive revolutions);
+//   fall   the pad is placed drop_height_m below the carcass's lowest point
+//          and the arm released;
+//   contact from the first pad contact, for after_impact_s;
+//   done.
+// Per step (explicit, staggered; see rig.hpp and carcass.hpp):
+//   rig:     the loads of the last step on the hub -> pose at t + dt
+//   carcass: from the pose at t to the pose at t + dt, spheres' forces held
+//   DEM:     rim and carcass placed at t + dt -> the spheres' new forces
+//   loads:   rim wall + carcass (beads, rim contacts; pad for `rigid`) -> hub
+// Sensors are sampled every step through their anti-alias filters and kept
+// every steps_per_sample steps.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ident/butterworth.hpp"
+#include "rig/rig.hpp"
+#include "wheel/wheel_model.hpp"
+
+namespace pfw::wheel {
+
+enum class DropPhase { hold, fall, contact, done };
+const char* phase_name(DropPhase p);
+
+// One sensor sample (500 Hz by default), after the anti-alias filters.
+struct SensorSample {
+  double time_s = 0;
+  double accel_arm_mps2 = 0;      // raw accelerometer on the arm (vertical, kinematic: -g in free fall)
+  double accel_record_mps2 = 0;   // the same with the thesis's gain (x 1.2626): the record's channel
+  double accel_centre_mps2 = 0;   // the hub centre's vertical acceleration
+  double wheel_angle_rad = 0;     // in [0, 2 pi), not filtered
+  double wheel_speed_rpm = 0;
+  double pad_force_n = 0;         // vertical force of the pad on the carcass
+  std::vector<double> carcass_radius_m;  // at DropConfig::radius_probe_angles_deg
+  int phase = 0;                  // DropPhase
+};
+
+// Energy of the whole system, J: spheres, carcass, rig; and the work of the
+// only outside source, the motor. Balance: total_j() - motor_work_j stays
+// constant (closes to the coupling's and integrators' error).
+struct SystemEnergy {
+  double kinetic_j = 0, potential_j = 0, elastic_j = 0, dissipated_j = 0;
+  double stiffness_work_j = 0;  // the Mindlin model's own imbalance (diagnostics.hpp)
+  double motor_work_j = 0;
+  double spheres_kinetic_j = 0, carcass_kinetic_j = 0, rig_kinetic_j = 0;
+  double dissipated_spheres_j = 0, dissipated_carcass_j = 0;
+  double balance_j() const { return kinetic_j + potential_j + elastic_j + dissipated_j - stiffness_work_j - motor_work_j; }
+};
+
+class DropTest {
+public:
+  explicit DropTest(const WheelRunConfig& cfg);
+
+  void step();
+  bool done() const { return phase_ == DropPhase::done; }
+  DropPhase phase() const { return phase_; }
+  double time_s() const { return sim().time_s(); }
+  // Simulated time the sequence will reach at most (for progress and ETA).
+  double max_time_s() const;
+
+  const Simulation& sim() const { return *model_.sim; }
+  const WheelModel& model() const { return model_; }
+  const rig::Rig& rig() const { return rig_; }
+  const Carcass& carcass() const { return *model_.carcass; }
+  const std::vector<SensorSample>& samples() const { return samples_; }
+  SystemEnergy energy() const;
+  std::int64_t escaped() const { return escaped_; }
+  double release_time_s() const { return release_s_; }
+  // Whether the hold ended on the steady criterion (false: at spin_max_s).
+  bool steady_reached() const { return steady_reached_; }
+  double impact_time_s() const { return impact_s_; }
+  double pad_height_m() const { return pad_.y_m; }
+  // The wheel's mass as the identification takes it (the thesis's m): rim
+  // and hub, carcass, charge, kg.
+  double wheel_mass_kg() const;
+  RimPose pose() const { return pose_; }
+
+private:
+  void sample_sensors();
+  void check_escapes();
+  void update_phase();
+  double charge_relative_kinetic_j() const;
+
+  WheelRunConfig cfg_;
+  WheelModel model_;
+  rig::Rig rig_;
+  RimPose pose_;
+  Pad pad_;
+  DropPhase phase_ = DropPhase::hold;
+  double release_s_ = -1, impact_s_ = -1;
+  std::int64_t escaped_ = 0;
+  bool steady_reached_ = false;
+  // Steady-state test while held.
+  double window_s_ = 0, window_sum_j_ = 0, last_window_mean_j_ = -1;
+  std::int64_t window_count_ = 0;
+  double window_start_s_ = 0;
+  // Sensors: one causal anti-alias filter state per filtered channel.
+  ident::Sos aa_;
+  std::vector<std::vector<double>> aa_state_;  // per channel: 2 values per section
+  std::vector<SensorSample> samples_;
+  double accel_arm_mps2_ = 0, accel_record_mps2_ = 0, accel_centre_mps2_ = 0;  // over the last DEM step
+};
+
+}  // namespace pfw::wheel

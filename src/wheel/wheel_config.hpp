@@ -1,0 +1,124 @@
+#pragma once
+// The rolling drop test's input: the wheel (rim, carcass, fill), the pad, the
+// test sequence and the virtual sensors, as plain structs with documented
+// defaults (the YAML loader, src/io/wheel_config_load.*, fills them; the rig's
+// own defaults are in src/rig/rig.hpp). All SI, units in the names. The
+// sources of the defaults are in docs/wheel.md.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/scene_config.hpp"
+#include "rig/rig.hpp"
+
+namespace pfw::wheel {
+
+enum class CarcassModel {
+  rigid,      // the mesh turns with the rim: a rotating liner, a mill code's baseline
+  chainmail,  // nodes with the chainmail's mass, tension-only links, beads clamped to the rim
+};
+
+struct CarcassConfig {
+  CarcassModel model = CarcassModel::chainmail;
+  std::string material = "steel";
+  // 24 in outer diameter: the nominal iRings size (brief; thesis abstract).
+  double outer_radius_m = 0.3048;
+  // Half the bead-to-bead distance. ASSUMED: 4 in (8 in between the beads),
+  // a common width of 10 in ATV rims; the thesis gives no bead position, only
+  // a 10-11 in ground width.
+  double bead_half_width_m = 0.1016;
+  int segments_around = 64;
+  int segments_meridian = 24;
+  // ASSUMED: 5 kg/m^2 for a stainless 4 mm-ring mesh; with the 12.5 kg rim
+  // and hub (rig.hpp) and 900 kg/m^3 spheres the 90 % wheel weighs 34.5 kg
+  // (thesis, Table 4-1: 34.55 kg) and the 80 % wheel 32.5 kg (32.88 kg).
+  double areal_density_kg_per_m2 = 5.0;
+  // Axial stiffness of one taut link, N/m. 0: the stiffest the net can take
+  // at 4 substeps per DEM step (the real mesh is far stiffer than any
+  // explicit step resolves; its stretch is then a few % of a link at most).
+  double link_stiffness_n_per_m = 0.0;
+  // Link dashpot as a fraction of the critical damping of two nodes on one
+  // link, 2 sqrt(k m / 2): the rings' rattle and friction, ASSUMED.
+  double link_damping_ratio = 0.2;
+  // Radius of the carcass's contact with the pad and the rim, at its nodes:
+  // half the 4 mm ring size.
+  double node_contact_radius_m = 0.002;
+};
+
+struct RimConfig {
+  // A 10 in rim, as on the 23 in ATV tyre the wheel was built to match (brief).
+  double radius_m = 0.127;
+  std::string material = "aluminium";
+};
+
+struct FillConfig {
+  std::string material = "pp";
+  double fill_pct = 90.0;  // % of max_count (thesis: 80 and 90 %)
+  // 100 % fill: 21,053 spheres, the most the carcass and rim take (thesis).
+  std::int64_t max_count = 21053;
+  // The sphere radius at max_count = 21,053 (0.5 in spheres). A reduced wheel
+  // (smaller max_count) keeps the wheel's size and the charge's volume and
+  // mass: radius = sphere_radius_m (21053 / max_count)^(1/3).
+  double sphere_radius_m = 0.00635;
+  double lattice_jitter_fraction = 0.02;  // of the radius, uniform +-, seeded
+};
+
+struct PadConfig {
+  std::string material = "hdpe";
+};
+
+struct DropConfig {
+  double rpm = 0.0;                 // the engine's set speed (thesis: 0, 44, 87, 131)
+  double drop_height_m = 0.1524;    // 6 in from the carcass's lowest point to the pad
+  // Spin-up while held: at least spin_min_s, then steady once the charge's
+  // kinetic energy in the rim frame, averaged over successive windows of one
+  // revolution (0.5 s at 0 rpm), changes by less than steady_tolerance of its
+  // value (and of the charge's gravitational scale m g R); at most spin_max_s.
+  double spin_min_s = 0.5;
+  double spin_max_s = 4.0;
+  double steady_tolerance = 0.05;
+  double after_impact_s = 2.0;      // run this long after the first pad contact
+  double max_fall_s = 1.0;          // a drop that never lands is an error
+  double sample_rate_hz = 500.0;    // the thesis's DAQ rate
+  // Anti-alias: Butterworth low-pass applied at the DEM rate before
+  // decimation, causal (an analog filter's phase lag, as in a DAQ front end).
+  int anti_alias_order = 4;
+  double anti_alias_cutoff_hz = 100.0;  // 0.4 of the 250 Hz Nyquist frequency
+  // Lab-frame angles (0: ahead along +x, -90: down at the pad) at which the
+  // carcass's radius from the hub is sampled, degrees.
+  std::vector<double> radius_probe_angles_deg{-90.0, 0.0, 90.0, 180.0};
+};
+
+// The rig as the config gives it (src/rig/rig.hpp has the model and the
+// basis of each default). The pivot is placed from the arm length: forward
+// of the hub, the arm horizontal at touch-down (rig::trailing_pivot_m).
+struct RigSetup {
+  double arm_length_m = 0.40;  // ASSUMED (rig.hpp)
+  double accelerometer_fraction = rig::RigConfig{}.accelerometer_fraction;
+  double arm_mass_kg = rig::RigConfig{}.arm_mass_kg;
+  double arm_inertia_kgm2 = rig::RigConfig{}.arm_inertia_kgm2;
+  double arm_com_fraction = rig::RigConfig{}.arm_com_fraction;
+  // ASSUMED: 12.5 kg of rim and hub, so that with the carcass (5 kg/m^2) and
+  // the charge the wheel weighs what Table 4-1 gives (CarcassConfig).
+  double hub_mass_kg = 12.5;
+  double hub_inertia_kgm2 = rig::RigConfig{}.hub_inertia_kgm2;
+  double motor_max_torque_nm = rig::RigConfig{}.motor_max_torque_nm;
+};
+
+struct WheelRunConfig {
+  std::string source_file, source_text;
+  TimeConfig time;                  // duration_s is not used: the sequence decides
+  Vec3Array gravity_mps2{0.0, -9.81, 0.0};
+  ContactConfig contact;
+  std::vector<MaterialConfig> materials;
+  NeighbourConfig neighbour;
+  OutputConfig output;
+  CarcassConfig carcass;
+  RimConfig rim;
+  FillConfig fill;
+  PadConfig pad;
+  DropConfig drop;
+  RigSetup rig;
+};
+
+}  // namespace pfw::wheel
