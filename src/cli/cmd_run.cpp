@@ -7,8 +7,10 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/drop_run.hpp"
 #include "cli/scene_setup.hpp"
 #include "common/input_error.hpp"
+#include "io/config_load.hpp"
 #include "io/run_writer.hpp"
 #include "pfw/version.hpp"
 
@@ -25,6 +27,8 @@ struct RunArgs {
 };
 
 int run_command(const RunArgs& a, const std::string& command_line) {
+  if (io::is_wheel_test_config(a.config))
+    return run_drop_test(a.config, a.overrides, a.out_dir, a.threads, a.quiet, command_line);
   LoadedScene ls = load_scene(a.config, a.overrides);  // bad input stops here, nothing written
   const int threads = set_threads(a.threads);
   Simulation& sim = *ls.scene.sim;
@@ -109,7 +113,7 @@ int run_command(const RunArgs& a, const std::string& command_line) {
 
 void register_run(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RunArgs>();
-  auto* sub = app.add_subcommand("run", "Run a simulation: writes OUT/run.h5, OUT/run.xdmf and OUT/summary.json");
+  auto* sub = app.add_subcommand("run", "Run a simulation: writes OUT/run.h5, OUT/run.xdmf and OUT/summary.json (a drop test config, with wheel_test:, also OUT/record.csv)");
   sub->add_option("config", args->config, "Scene config (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--set", args->overrides, "Override a config value: key.path=value (repeatable)");
   sub->add_option("--out", args->out_dir, "Output directory (default out/<config name>)");

@@ -6,6 +6,7 @@
 
 #include "common/input_error.hpp"
 #include "io/config_schema.hpp"
+#include "wheel/wheel_config.hpp"
 
 namespace pfw::io {
 
@@ -191,6 +192,151 @@ const SceneSchema& scene_schema() {
   return s;
 }
 
+const std::vector<std::pair<std::string, wheel::CarcassModel>> kCarcassModels{
+    {"rigid", wheel::CarcassModel::rigid}, {"chainmail", wheel::CarcassModel::chainmail}};
+
+// Rules across the drop test's sections.
+void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std::string&) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < w.materials.size(); ++i) {
+    for (const auto& n : names)
+      if (n == w.materials[i].name)
+        ctx.fail("materials[" + std::to_string(i) + "].name", n, "material names must be unique");
+    names.push_back(w.materials[i].name);
+  }
+  const auto known = [&](const std::string& path, const std::string& name) {
+    for (const auto& n : names)
+      if (n == name) return;
+    ctx.fail(path, name, "no material of that name (defined: " + schema::join(names, ", ") + ")");
+  };
+  known("fill.material", w.fill.material);
+  known("carcass.material", w.carcass.material);
+  known("rim.material", w.rim.material);
+  known("pad.material", w.pad.material);
+  if (!(w.carcass.outer_radius_m > w.rim.radius_m))
+    ctx.fail("carcass.outer_radius_m", schema::format_number(w.carcass.outer_radius_m),
+             "must exceed rim.radius_m = " + schema::format_number(w.rim.radius_m));
+  if (!(w.drop.anti_alias_cutoff_hz < 0.5 * w.drop.sample_rate_hz))
+    ctx.fail("drop.anti_alias_cutoff_hz", schema::format_number(w.drop.anti_alias_cutoff_hz),
+             "must be below the Nyquist frequency, drop.sample_rate_hz / 2 = " +
+                 schema::format_number(0.5 * w.drop.sample_rate_hz) + " Hz");
+  if (!(w.drop.spin_max_s >= w.drop.spin_min_s))
+    ctx.fail("drop.spin_max_s", schema::format_number(w.drop.spin_max_s),
+             "must be at least drop.spin_min_s = " + schema::format_number(w.drop.spin_min_s));
+  if (w.drop.radius_probe_angles_deg.empty())
+    ctx.fail("drop.radius_probe_angles_deg", "[]", "must list at least one angle");
+}
+
+// The rolling drop test's config: a document of its own (top-level key
+// `wheel_test`), sharing the scene's material, contact, neighbour and output
+// sections.
+struct WheelSchema {
+  Section<TimeConfig> time;
+  Section<wheel::CarcassConfig> carcass;
+  Section<wheel::RimConfig> rim;
+  Section<wheel::FillConfig> fill;
+  Section<wheel::PadConfig> pad;
+  Section<wheel::DropConfig> drop;
+  Section<wheel::RigSetup> rig;
+  Section<wheel::WheelRunConfig> root;
+
+  WheelSchema() {
+    using schema::closed_open;
+    using schema::ge;
+    using schema::gt;
+    using schema::open_closed;
+    const SceneSchema& sc = scene_schema();
+    time.number("step_s", &TimeConfig::step_s, Need::optional, ge(0),
+                "time step, s; 0: rayleigh_fraction * Rayleigh time, or less where the carcass's contacts need it "
+                "(then rounded down to whole steps per sensor sample)")
+        .number("rayleigh_fraction", &TimeConfig::rayleigh_fraction, Need::optional, open_closed(0, 1),
+                "automatic step as a fraction of the spheres' Rayleigh time")
+        .integer("seed", &TimeConfig::seed, Need::optional, std::uint64_t{0}, "random seed (fill jitter)");
+    carcass.choice("model", &wheel::CarcassConfig::model, Need::optional, kCarcassModels,
+                   "rigid: the mesh turns with the rim; chainmail: tension-only net, beads on the rim")
+        .text("material", &wheel::CarcassConfig::material, Need::optional, "material of the carcass (spheres, pad and rim contacts)")
+        .number("outer_radius_m", &wheel::CarcassConfig::outer_radius_m, Need::optional, gt(0),
+                "tread radius of the carcass as built, m (24 in wheel)")
+        .number("bead_half_width_m", &wheel::CarcassConfig::bead_half_width_m, Need::optional, gt(0),
+                "half the bead-to-bead distance, m (ASSUMED 4 in)")
+        .integer("segments_around", &wheel::CarcassConfig::segments_around, Need::optional, 8,
+                 "mesh divisions around the wheel")
+        .integer("segments_meridian", &wheel::CarcassConfig::segments_meridian, Need::optional, 2,
+                 "mesh divisions from bead to bead")
+        .number("areal_density_kg_per_m2", &wheel::CarcassConfig::areal_density_kg_per_m2, Need::optional, gt(0),
+                "chainmail mass per area, kg/m^2 (ASSUMED 5)")
+        .number("link_stiffness_n_per_m", &wheel::CarcassConfig::link_stiffness_n_per_m, Need::optional, ge(0),
+                "axial stiffness of a taut link, N/m; 0: the stiffest stable at the step (factor 2)")
+        .number("link_damping_ratio", &wheel::CarcassConfig::link_damping_ratio, Need::optional, ge(0),
+                "link dashpot as a fraction of the critical damping of two nodes on a link")
+        .number("node_contact_radius_m", &wheel::CarcassConfig::node_contact_radius_m, Need::optional, gt(0),
+                "contact radius of a carcass node on the pad and the rim, m");
+    rim.number("radius_m", &wheel::RimConfig::radius_m, Need::optional, gt(0), "rim radius, m (10 in rim)")
+        .text("material", &wheel::RimConfig::material, Need::optional, "rim material");
+    fill.text("material", &wheel::FillConfig::material, Need::optional, "sphere material")
+        .number("fill_pct", &wheel::FillConfig::fill_pct, Need::optional, open_closed(0, 100),
+                "fill, % of max_count (thesis: 80, 90)")
+        .integer("max_count", &wheel::FillConfig::max_count, Need::optional, std::int64_t{1},
+                 "spheres at 100 % fill (21053: the thesis; fewer: a reduced wheel of larger spheres)")
+        .number("sphere_radius_m", &wheel::FillConfig::sphere_radius_m, Need::optional, gt(0),
+                "sphere radius at max_count = 21053, m; scaled by (21053 / max_count)^(1/3)")
+        .number("lattice_jitter_fraction", &wheel::FillConfig::lattice_jitter_fraction, Need::optional,
+                closed_open(0, 0.02), "fill lattice jitter, fraction of the radius (seeded)");
+    pad.text("material", &wheel::PadConfig::material, Need::optional, "landing pad material (HDPE)");
+    drop.number("rpm", &wheel::DropConfig::rpm, Need::optional, schema::any(), "engine set speed, rev/min")
+        .number("drop_height_m", &wheel::DropConfig::drop_height_m, Need::optional, gt(0),
+                "carcass's lowest point to the pad at release, m (6 in)")
+        .number("spin_min_s", &wheel::DropConfig::spin_min_s, Need::optional, ge(0), "shortest hold, s")
+        .number("spin_max_s", &wheel::DropConfig::spin_max_s, Need::optional, gt(0),
+                "longest hold, s (released then even if not steady; summary says so)")
+        .number("steady_tolerance", &wheel::DropConfig::steady_tolerance, Need::optional, gt(0),
+                "steady when the charge's rim-frame kinetic energy changes by less than this between revolutions")
+        .number("after_impact_s", &wheel::DropConfig::after_impact_s, Need::optional, gt(0),
+                "simulated time after the first pad contact, s")
+        .number("max_fall_s", &wheel::DropConfig::max_fall_s, Need::optional, gt(0),
+                "a fall longer than this is an error, s")
+        .number("sample_rate_hz", &wheel::DropConfig::sample_rate_hz, Need::optional, gt(0), "sensor rate, Hz (500)")
+        .integer("anti_alias_order", &wheel::DropConfig::anti_alias_order, Need::optional, 1,
+                 "anti-alias Butterworth order (causal, at the DEM rate)")
+        .number("anti_alias_cutoff_hz", &wheel::DropConfig::anti_alias_cutoff_hz, Need::optional, gt(0),
+                "anti-alias cutoff, Hz (below sample_rate_hz / 2)")
+        .numbers("radius_probe_angles_deg", &wheel::DropConfig::radius_probe_angles_deg, Need::optional, schema::any(),
+                 "lab-frame angles of the carcass radius sensors, degrees (0: +x, -90: down)");
+    rig.number("arm_length_m", &wheel::RigSetup::arm_length_m, Need::optional, gt(0), "pivot to hub, m (ASSUMED)")
+        .number("accelerometer_fraction", &wheel::RigSetup::accelerometer_fraction, Need::optional, open_closed(0, 1),
+                "accelerometer distance from the pivot / arm length (thesis: 1 / 1.2626)")
+        .number("arm_mass_kg", &wheel::RigSetup::arm_mass_kg, Need::optional, gt(0), "kg (ASSUMED)")
+        .number("arm_inertia_kgm2", &wheel::RigSetup::arm_inertia_kgm2, Need::optional, ge(0),
+                "about the arm's centre of mass, kg m^2 (ASSUMED)")
+        .number("arm_com_fraction", &wheel::RigSetup::arm_com_fraction, Need::optional, closed_open(0, 1),
+                "arm centre of mass distance from the pivot / arm length")
+        .number("hub_mass_kg", &wheel::RigSetup::hub_mass_kg, Need::optional, gt(0), "rim and hub, kg (ASSUMED)")
+        .number("hub_inertia_kgm2", &wheel::RigSetup::hub_inertia_kgm2, Need::optional, gt(0),
+                "rim and hub about the axle, kg m^2 (ASSUMED)")
+        .number("motor_max_torque_nm", &wheel::RigSetup::motor_max_torque_nm, Need::optional, gt(0),
+                "engine torque limit at the wheel, N m (ASSUMED)");
+    root.section("wheel_test", &wheel::WheelRunConfig::drop, Need::required, drop,
+                 "the test: speed, drop height, hold, sensors")
+        .section("time", &wheel::WheelRunConfig::time, Need::optional, time, "time step and seed")
+        .vec3("gravity_mps2", &wheel::WheelRunConfig::gravity_mps2, Need::optional, VecKind::any, "gravity, m/s^2 (y up)")
+        .section("contact", &wheel::WheelRunConfig::contact, Need::optional, sc.contact, "contact model choices")
+        .list("materials", &wheel::WheelRunConfig::materials, 1, sc.material, "material table")
+        .section("carcass", &wheel::WheelRunConfig::carcass, Need::optional, carcass, "the carcass")
+        .section("rim", &wheel::WheelRunConfig::rim, Need::optional, rim, "the rim")
+        .section("fill", &wheel::WheelRunConfig::fill, Need::optional, fill, "the spheres")
+        .section("pad", &wheel::WheelRunConfig::pad, Need::optional, pad, "the landing pad")
+        .section("rig", &wheel::WheelRunConfig::rig, Need::optional, rig, "the suspension arm and hub")
+        .section("neighbour", &wheel::WheelRunConfig::neighbour, Need::optional, sc.neighbour, "neighbour search")
+        .section("output", &wheel::WheelRunConfig::output, Need::optional, sc.output, "series and snapshot rates")
+        .check(check_wheel);
+  }
+};
+
+const WheelSchema& wheel_schema() {
+  static const WheelSchema s;
+  return s;
+}
+
 // One parsed `--set key.path=value`: the path's segments, each a key and an
 // optional list index.
 struct PathSegment {
@@ -199,7 +345,8 @@ struct PathSegment {
 };
 
 // Applies one override to the tree, after checking its path against the schema.
-void apply_override(YAML::Node& root, const std::string& text, schema::Context& ctx) {
+void apply_override(YAML::Node& root, const std::string& text, schema::Context& ctx,
+                    const schema::SectionInfo& root_section) {
   const std::string where = "--set " + text;
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -219,7 +366,7 @@ void apply_override(YAML::Node& root, const std::string& text, schema::Context& 
   if (path.back() == '.' || segs.empty()) throw InputError(ctx.file, where, path, "not a key path");
 
   // Check against the schema and walk the tree, creating maps as needed.
-  const schema::SectionInfo* sec = &scene_schema().scene;
+  const schema::SectionInfo* sec = &root_section;
   YAML::Node cur;
   cur.reset(root);
   std::string so_far;
@@ -272,57 +419,105 @@ const char* to_string(FillKind kind) { return name_of(kFillKinds, kind); }
 const char* to_string(NormalDampingModel model) { return name_of(kDampingModels, model); }
 const char* to_string(RollingModel model) { return name_of(kRollingModels, model); }
 
-SceneConfig load_scene_config_text(const std::string& text, const std::filesystem::path& file,
-                                   const std::vector<std::string>& set_overrides) {
-  schema::Context ctx;
-  ctx.file = file.string();
-  ctx.base_dir = std::filesystem::absolute(file).parent_path();
+namespace {
 
+// Parses the text, applies the overrides, and gives the stored config text
+// (the original, or the effective YAML followed by the original as comments).
+struct Parsed {
   YAML::Node root;
+  schema::Context ctx;
+  std::string source_text;
+};
+
+Parsed parse(const std::string& text, const std::filesystem::path& file, const std::vector<std::string>& set_overrides,
+             const schema::SectionInfo& root_section) {
+  Parsed p;
+  p.ctx.file = file.string();
+  p.ctx.base_dir = std::filesystem::absolute(file).parent_path();
   try {
-    root = YAML::Load(text);
+    p.root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(ctx.file, "line " + std::to_string(e.mark.line + 1), "", "not valid YAML: " + e.msg);
+    throw InputError(p.ctx.file, "line " + std::to_string(e.mark.line + 1), "", "not valid YAML: " + e.msg);
   }
   for (const auto& o : set_overrides) {
     try {
-      apply_override(root, o, ctx);
+      apply_override(p.root, o, p.ctx, root_section);
     } catch (const YAML::ParserException& e) {
-      throw InputError(ctx.file, "--set " + o, "", "value is not valid YAML: " + e.msg);
+      throw InputError(p.ctx.file, "--set " + o, "", "value is not valid YAML: " + e.msg);
     }
   }
-
-  SceneConfig cfg;
-  scene_schema().scene.read(root, cfg, ctx, "");
-  cfg.source_file = file.string();
   if (set_overrides.empty()) {
-    cfg.source_text = text;
+    p.source_text = text;
   } else {
-    // The effective config first (it loads as is), then the original text as
-    // comments, so an output file says both what ran and what was written.
     YAML::Emitter e;
-    e << root;
+    e << p.root;
     std::ostringstream out;
     out << "# Effective config: " << file.string() << " with";
     for (const auto& o : set_overrides) out << " --set " << o;
     out << "\n" << e.c_str() << "\n# --- original text of " << file.string() << " ---\n";
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) out << "# " << line << "\n";
-    cfg.source_text = out.str();
+    p.source_text = out.str();
   }
-  return cfg;
+  return p;
 }
 
-SceneConfig load_scene_config(const std::filesystem::path& file, const std::vector<std::string>& set_overrides) {
+std::string read_text(const std::filesystem::path& file) {
   std::ifstream f(file, std::ios::binary);
   if (!f) throw InputError(file.string(), "", "", "cannot open the config file");
   std::ostringstream text;
   text << f.rdbuf();
-  return load_scene_config_text(text.str(), file, set_overrides);
+  return text.str();
+}
+
+}  // namespace
+
+SceneConfig load_scene_config_text(const std::string& text, const std::filesystem::path& file,
+                                   const std::vector<std::string>& set_overrides) {
+  Parsed p = parse(text, file, set_overrides, scene_schema().scene);
+  SceneConfig cfg;
+  scene_schema().scene.read(p.root, cfg, p.ctx, "");
+  cfg.source_file = file.string();
+  cfg.source_text = std::move(p.source_text);
+  return cfg;
+}
+
+SceneConfig load_scene_config(const std::filesystem::path& file, const std::vector<std::string>& set_overrides) {
+  return load_scene_config_text(read_text(file), file, set_overrides);
+}
+
+bool is_wheel_test_config(const std::filesystem::path& file) {
+  try {
+    const YAML::Node root = YAML::Load(read_text(file));
+    return root.IsMap() && root["wheel_test"];
+  } catch (const YAML::Exception&) {
+    return false;  // the scene loader reports the syntax error
+  }
+}
+
+wheel::WheelRunConfig load_wheel_config_text(const std::string& text, const std::filesystem::path& file,
+                                             const std::vector<std::string>& set_overrides) {
+  Parsed p = parse(text, file, set_overrides, wheel_schema().root);
+  wheel::WheelRunConfig cfg;
+  wheel_schema().root.read(p.root, cfg, p.ctx, "");
+  cfg.source_file = file.string();
+  cfg.source_text = std::move(p.source_text);
+  return cfg;
+}
+
+wheel::WheelRunConfig load_wheel_config(const std::filesystem::path& file,
+                                        const std::vector<std::string>& set_overrides) {
+  return load_wheel_config_text(read_text(file), file, set_overrides);
 }
 
 std::string config_reference_markdown() {
   return schema::reference_markdown(scene_schema().scene, "Top level");
 }
+
+std::string wheel_config_reference_markdown() {
+  return schema::reference_markdown(wheel_schema().root, "Top level (drop test)");
+}
+
+const char* to_string(wheel::CarcassModel model) { return name_of(kCarcassModels, model); }
 
 }  // namespace pfw::io

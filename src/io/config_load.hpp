@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/scene_config.hpp"
+#include "wheel/wheel_config.hpp"
 
 namespace pfw::io {
 
@@ -23,14 +24,24 @@ SceneConfig load_scene_config(const std::filesystem::path& file,
 SceneConfig load_scene_config_text(const std::string& text, const std::filesystem::path& file,
                                    const std::vector<std::string>& set_overrides = {});
 
-// The key reference (Markdown tables) generated from the schema; the part of
-// docs/config_reference.md between its markers is this text.
+// The rolling drop test's config (a document with a top-level `wheel_test`
+// section; keys in docs/config_reference.md), with the same error rules.
+bool is_wheel_test_config(const std::filesystem::path& file);
+wheel::WheelRunConfig load_wheel_config(const std::filesystem::path& file,
+                                        const std::vector<std::string>& set_overrides = {});
+wheel::WheelRunConfig load_wheel_config_text(const std::string& text, const std::filesystem::path& file,
+                                             const std::vector<std::string>& set_overrides = {});
+
+// The key reference (Markdown tables) generated from the schema; the parts of
+// docs/config_reference.md between their markers are these texts.
 std::string config_reference_markdown();
+std::string wheel_config_reference_markdown();
 
 // Enum names as the config spells them.
 const char* to_string(WallKind kind);
 const char* to_string(FillKind kind);
 const char* to_string(NormalDampingModel model);
 const char* to_string(RollingModel model);
+const char* to_string(wheel::CarcassModel model);
 
 }  // namespace pfw::io

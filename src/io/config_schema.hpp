@@ -172,6 +172,21 @@ public:
                });
   }
 
+  // A list of numbers, each checked against rule.
+  Section& numbers(std::string key, std::vector<double> T::*m, Need need, Rule rule, std::string doc) {
+    std::string def = "[";
+    const T defaults{};
+    for (double v : defaults.*m) def += (def.size() > 1 ? ", " : "") + format_number(v);
+    def += "]";
+    return add(make_key(std::move(key), "list of numbers", need == Need::required, def, rule.text, std::move(doc)),
+               [m, rule](const YAML::Node& n, T& t, const Context& c, const std::string& p) {
+                 if (!n.IsSequence()) c.fail(p, show(n), "must be a list of numbers");
+                 (t.*m).clear();
+                 for (std::size_t i = 0; i < n.size(); ++i)
+                   (t.*m).push_back(read_number(n[i], c, p + "[" + std::to_string(i) + "]", rule));
+               });
+  }
+
   Section& boolean(std::string key, bool T::*m, std::string doc) {
     return add(make_key(std::move(key), "boolean", false, (T{}.*m) ? "true" : "false", "", std::move(doc)),
                [m](const YAML::Node& n, T& t, const Context& c, const std::string& p) {

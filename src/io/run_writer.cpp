@@ -265,14 +265,24 @@ struct RunWriter::Impl {
   bool have_last = false;
   std::vector<SnapshotInfo> snapshots;
   bool finished = false;
+  struct Table {
+    std::vector<Series> columns;
+    std::vector<hsize_t> widths;
+    hsize_t rows = 0;
+  };
+  std::vector<Table> tables;
 };
 
 RunWriter::RunWriter(const std::filesystem::path& out_dir, const SceneConfig& cfg, const RunInfo& info)
+    : RunWriter(out_dir, cfg.source_file, cfg.source_text, info) {}
+
+RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& config_file,
+                     const std::string& config_text, const RunInfo& info)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.out_dir = out_dir;
   m.info = info;
-  m.config_file = cfg.source_file;
+  m.config_file = config_file;
   std::filesystem::create_directories(out_dir);
   m.partial = out_dir / "run.h5.partial";
   m.final_h5 = out_dir / "run.h5";
@@ -284,8 +294,8 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const SceneConfig& cf
                         "create " + m.partial.string()),
                   H5Fclose);
   const hid_t root = m.file.get();
-  attr_string(root, "config_text", cfg.source_text);
-  attr_string(root, "config_file", cfg.source_file);
+  attr_string(root, "config_text", config_text);
+  attr_string(root, "config_file", config_file);
   attr_string(root, "code_version", info.code_version);
   attr_int64(root, "threads", info.threads);
   attr_double(root, "time_step_s", info.time_step_s);
@@ -339,6 +349,41 @@ void RunWriter::append_series(const SeriesSample& s) {
   m.last = s;
   m.have_last = true;
 }
+
+int RunWriter::add_table(const std::string& group_name, const std::vector<Column>& columns) {
+  Impl& m = *impl_;
+  Handle g = group(m.file.get(), group_name);
+  Impl::Table t;
+  for (const Column& c : columns) {
+    t.columns.emplace_back(g.get(), c.name, H5T_NATIVE_DOUBLE, static_cast<hsize_t>(c.width));
+    t.widths.push_back(static_cast<hsize_t>(c.width));
+  }
+  m.tables.push_back(std::move(t));
+  return static_cast<int>(m.tables.size() - 1);
+}
+
+void RunWriter::append_row(int table, const std::vector<double>& values) {
+  Impl& m = *impl_;
+  if (m.finished) throw std::logic_error("RunWriter::append_row after finish");
+  Impl::Table& t = m.tables.at(static_cast<std::size_t>(table));
+  std::size_t need = 0;
+  for (hsize_t w : t.widths) need += w ? w : 1;
+  if (values.size() != need)
+    throw std::invalid_argument("RunWriter::append_row: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(need));
+  std::size_t at = 0;
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    t.columns[c].append(values.data() + at, t.rows);
+    at += t.widths[c] ? t.widths[c] : 1;
+  }
+  ++t.rows;
+}
+
+void RunWriter::set_attribute(const std::string& name, double value) { attr_double(impl_->file.get(), name.c_str(), value); }
+void RunWriter::set_attribute(const std::string& name, const std::string& value) {
+  attr_string(impl_->file.get(), name.c_str(), value);
+}
+void RunWriter::flush() { check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "flush"); }
 
 void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles& p) {
   Impl& m = *impl_;

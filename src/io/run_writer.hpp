@@ -50,6 +50,9 @@ public:
   // attributes at once, with status "running". Throws std::runtime_error if
   // the file cannot be created.
   RunWriter(const std::filesystem::path& out_dir, const SceneConfig& cfg, const RunInfo& info);
+  // The same for any config: its file name and its text (as stored).
+  RunWriter(const std::filesystem::path& out_dir, const std::string& config_file, const std::string& config_text,
+            const RunInfo& info);
   // Without finish(): closes the file and leaves run.h5.partial.
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
@@ -59,6 +62,18 @@ public:
   void append_series(const SeriesSample& s);
   // /snapshots/<index, 7 digits> with the particles sorted by id; flushes the file.
   void write_snapshot(std::int64_t step, double time_s, const Particles& p);
+  // An extra table (e.g. /sensors): one extendible dataset per column under
+  // `group`, each 1-D (width 0) or rows of `width` values; rows are appended
+  // with append_row (all columns' values in order) and flushed with the
+  // snapshots. Units belong in the column names. Returns the table's handle.
+  struct Column { std::string name; std::size_t width = 0; };
+  int add_table(const std::string& group, const std::vector<Column>& columns);
+  void append_row(int table, const std::vector<double>& values);
+  // A numeric or text attribute on the root group (run facts known only at the end).
+  void set_attribute(const std::string& name, double value);
+  void set_attribute(const std::string& name, const std::string& value);
+  // Flushes the file (also done by each snapshot).
+  void flush();
   // Writes the final attributes, closes and renames the file to run.h5, then
   // writes run.xdmf and summary.json (both atomically). Call once.
   void finish(const RunSummary& s);

@@ -77,7 +77,9 @@ struct DropConfig {
   double spin_min_s = 0.5;
   double spin_max_s = 4.0;
   double steady_tolerance = 0.05;
-  double after_impact_s = 2.0;      // run this long after the first pad contact
+  // Run this long after the first pad contact: the identification stage's 2 s
+  // window after the impact it detects (a little after the first contact) and a margin.
+  double after_impact_s = 2.2;
   double max_fall_s = 1.0;          // a drop that never lands is an error
   double sample_rate_hz = 500.0;    // the thesis's DAQ rate
   // Anti-alias: Butterworth low-pass applied at the DEM rate before
