@@ -400,7 +400,11 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
     const double lever = r - 0.5 * hit.geom.overlap_m;
     const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
-    const k::Vec3 v_wall = wall.velocity_at(cpt, hit.element);
+    // The wall's own surface point under the sphere moves the contact: a
+    // deformable mesh knows its velocity only on its surface (barycentric),
+    // and a rigid wall's field, taken there too, gives the same number.
+    const k::Vec3 on_wall = p - (r - hit.geom.overlap_m) * hit.geom.normal;
+    const k::Vec3 v_wall = wall.velocity_at(on_wall, hit.element);
     const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
     const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
     const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
@@ -417,7 +421,7 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     if (wall.deformable) {  // the force goes back to the triangle's vertices
       const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
       const std::array<double, 3> wgt =
-          barycentric_weights(cpt, wall.vertices_m[static_cast<std::size_t>(tri[0])],
+          barycentric_weights(on_wall, wall.vertices_m[static_cast<std::size_t>(tri[0])],
                               wall.vertices_m[static_cast<std::size_t>(tri[1])],
                               wall.vertices_m[static_cast<std::size_t>(tri[2])]);
       mesh_forces.push_back(MeshForce{static_cast<std::uint32_t>(hit.wall), static_cast<std::uint32_t>(hit.element),

@@ -266,7 +266,7 @@ struct WheelSchema {
         .number("areal_density_kg_per_m2", &wheel::CarcassConfig::areal_density_kg_per_m2, Need::optional, gt(0),
                 "chainmail mass per area, kg/m^2 (ASSUMED 5)")
         .number("link_stiffness_n_per_m", &wheel::CarcassConfig::link_stiffness_n_per_m, Need::optional, ge(0),
-                "axial stiffness of a taut link, N/m; 0: the stiffest stable at the step (factor 2)")
+                "axial stiffness of a taut link, N/m; 0: the net alone stable at 4 steps")
         .number("link_damping_ratio", &wheel::CarcassConfig::link_damping_ratio, Need::optional, ge(0),
                 "link dashpot as a fraction of the critical damping of two nodes on a link")
         .number("node_contact_radius_m", &wheel::CarcassConfig::node_contact_radius_m, Need::optional, gt(0),

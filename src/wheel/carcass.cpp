@@ -15,6 +15,8 @@ constexpr k::Vec3 kAxle{0, 0, 1};
 // of the patch. Hertz stiffness grows as the load^(1/3): a node at 5x this
 // load is 1.7x stiffer, 1.3x faster, inside the factor 2 of the limit.
 constexpr double kReferenceNodeLoadN = 400.0;
+// The automatic link stiffness: the net alone stable at this many DEM steps.
+constexpr double kLinkStepFactor = 4.0;
 
 k::Vec3 rotate_z(k::Vec3 v, double th) {
   const double c = std::cos(th), s = std::sin(th);
@@ -29,14 +31,18 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
                  int carcass_material, int pad_material, int rim_material, double dem_step_s, k::Vec3 gravity_mps2,
                  const RimPose& start)
     : mesh_(mesh), rigid_(cfg.model == CarcassModel::rigid), node_radius_m_(cfg.node_contact_radius_m),
-      rim_radius_m_(rim_radius_m), bead_half_width_m_(cfg.bead_half_width_m), gravity_mps2_(gravity_mps2),
+      rim_radius_m_(rim_radius_m), gravity_mps2_(gravity_mps2),
       dem_step_s_(dem_step_s) {
-  // Link law: k from config, or the stiffest for which the net is stable at
-  // the DEM step with a factor of 2 (stable_step_s scales as 1 / sqrt(k)).
+  // Link law: k from config, or the stiffest for which the net alone is
+  // stable at 4 DEM steps (omega_link dt = 0.5; stable_step_s scales as
+  // 1 / sqrt(k)): a node also carries the spheres' contacts and may touch the
+  // rim or the pad (up to omega dt = 1, step_limit_s), and the sum must stay
+  // well inside velocity Verlet's omega dt < 2. At a factor 2 alone the net
+  // went unstable where sidewall nodes met the rim at 131 rpm (full scale).
   net_ = make_chainmail(mesh_, cfg.areal_density_kg_per_m2, 1.0, 0.0);
   const double dt_unit_k = net_.stable_step_s();  // at k = 1 N/m
   double k_link = cfg.link_stiffness_n_per_m;
-  if (k_link == 0.0) k_link = (dt_unit_k / (2.0 * dem_step_s)) * (dt_unit_k / (2.0 * dem_step_s));
+  if (k_link == 0.0) k_link = (dt_unit_k / (kLinkStepFactor * dem_step_s)) * (dt_unit_k / (kLinkStepFactor * dem_step_s));
   const std::size_t nn = net_.nodes();
   double m_min = 1e300;
   node_mass_kg_.resize(nn);
@@ -47,9 +53,10 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
   link_stiffness_n_per_m_ = rigid_ ? 0.0 : k_link;
   const double c_link = rigid_ ? 0.0 : cfg.link_damping_ratio * 2.0 * std::sqrt(k_link * m_min / 2.0);
   net_.set_link_law(link_stiffness_n_per_m_, c_link);
-  if (!rigid_ && net_.stable_step_s() < dem_step_s)
-    throw std::invalid_argument("carcass.link_stiffness_n_per_m: the net is unstable at the DEM step (stable step " +
-                                std::to_string(net_.stable_step_s()) + " s < " + std::to_string(dem_step_s) + " s)");
+  if (!rigid_ && net_.stable_step_s() < 2.0 * dem_step_s)
+    throw std::invalid_argument("the chainmail's links are too stiff for the step: the net alone is stable up to " +
+                                std::to_string(net_.stable_step_s()) + " s, less than 2 steps of " +
+                                std::to_string(dem_step_s) + " s (lower carcass.link_stiffness_n_per_m or set 0)");
   // Rigid model: every node is carried by the rim. Either way the fixed
   // nodes' mass is lumped into the rim (chainmail.hpp).
   for (std::size_t i = 0; i < nn; ++i) {
@@ -129,12 +136,16 @@ void Carcass::contacts(const std::vector<k::Vec3>& x, const std::vector<k::Vec3>
         pad_touch_[i] = 0;
       }
     }
-    // The rim, for the free nodes within its width (the beads are on it).
+    // The rim, for the free nodes, as a cylinder of any length: beside the
+    // beads the wheel's disc and the rim's flanges keep the carcass out as
+    // well. (Limited to the rim's width, sidewall nodes slipped past the
+    // rim's edge into the rim radius and were then thrown out by the deep
+    // overlap they had on the way back: the full-scale wheel blew up.)
     if (!fixed) {
       const k::Vec3 rel = x[i] - rim.centre_m;
       const double rho = std::hypot(rel.x, rel.y);
       const double overlap = rim_radius_m_ + node_radius_m_ - rho;
-      if (overlap > 0.0 && std::fabs(rel.z) <= bead_half_width_m_ && rho > 0.0) {
+      if (overlap > 0.0 && rho > 0.0) {
         if (!rim_touch_[i]) { rim_hist_[i] = {}; rim_touch_[i] = 1; }
         k::ContactCoeffs c = rim_coeffs_;
         c.m_eff_kg = node_mass_kg_[i];

@@ -15,7 +15,7 @@
 // stiff pad contact or a taut link rings near the DEM step, the known
 // resonance of impulse splitting). The DEM step is therefore limited by the
 // node's stiffest contact as well (step_limit_s), and the links' stiffness by
-// the step (0 in the config: the stiffest that is stable with a factor 2).
+// the step (0 in the config: the net alone stable at 4 steps, carcass.cpp).
 #include <cstdint>
 #include <vector>
 
@@ -100,7 +100,7 @@ private:
   CarcassMesh mesh_;
   ChainmailNet net_;
   bool rigid_ = false;
-  double node_radius_m_, rim_radius_m_, bead_half_width_m_;
+  double node_radius_m_, rim_radius_m_;
   k::ContactCoeffs pad_coeffs_, rim_coeffs_;   // per unit node mass: m* set per node
   std::vector<double> node_mass_kg_;
   std::vector<k::ContactHistory> pad_hist_, rim_hist_;

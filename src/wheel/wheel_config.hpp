@@ -33,9 +33,10 @@ struct CarcassConfig {
   // and hub (rig.hpp) and 900 kg/m^3 spheres the 90 % wheel weighs 34.5 kg
   // (thesis, Table 4-1: 34.55 kg) and the 80 % wheel 32.5 kg (32.88 kg).
   double areal_density_kg_per_m2 = 5.0;
-  // Axial stiffness of one taut link, N/m. 0: the stiffest the net can take
-  // at 4 substeps per DEM step (the real mesh is far stiffer than any
-  // explicit step resolves; its stretch is then a few % of a link at most).
+  // Axial stiffness of one taut link, N/m. 0: the stiffest for which the net
+  // alone is stable at 4 DEM steps (carcass.cpp). The real mesh is far
+  // stiffer than an explicit step resolves; docs/wheel.md gives the stretch
+  // this costs and a stiffness study.
   double link_stiffness_n_per_m = 0.0;
   // Link dashpot as a fraction of the critical damping of two nodes on one
   // link, 2 sqrt(k m / 2): the rings' rattle and friction, ASSUMED.

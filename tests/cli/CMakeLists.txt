@@ -3,3 +3,8 @@ add_test(NAME cli.run_and_bench
          COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_run_cli.py)
 set_tests_properties(cli.run_and_bench PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli" TIMEOUT 300)
+# The small rolling drop test end to end (about a minute on 2 cores).
+add_test(NAME cli.drop_small
+         COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_drop_small.py)
+set_tests_properties(cli.drop_small PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;wheel" TIMEOUT 600)

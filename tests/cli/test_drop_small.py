@@ -1,0 +1,97 @@
+"""The small rolling drop test end to end (configs/rdt/small.yaml): the
+whole sequence through the binary on 2 threads, its outputs, no escapes,
+the energy balance, and its record through `pfwheel identify`.
+
+Run by ctest (tests/cli/CMakeLists.txt) with PFWHEEL set to the binary and
+Debian's /usr/bin/python3 (h5py, numpy).
+"""
+import json
+import os
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+
+PFWHEEL = os.environ.get("PFWHEEL", "pfwheel")
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SMALL = os.path.join(SRC, "configs", "rdt", "small.yaml")
+ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
+
+
+def run(args):
+    return subprocess.run([PFWHEEL] + args, capture_output=True, text=True, env=ENV)
+
+
+@pytest.fixture(scope="module")
+def drop(tmp_path_factory):
+    out = tmp_path_factory.mktemp("drop") / "small"
+    r = run(["run", SMALL, "--out", str(out), "--threads", "2"])
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out, r.stdout
+
+
+def test_outputs_and_summary(drop):
+    out, stdout = drop
+    assert sorted(p.name for p in out.iterdir()) == ["record.csv", "run.h5", "run.xdmf", "summary.json"]
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("particles", "escaped", "wall_seconds", "simulated_seconds", "particle_steps_per_s", "identified"):
+        assert key in s, key
+    assert s["status"] == "completed" and s["escaped"] == 0
+    assert s["particles"] == 1350
+    for key in ("zeta", "fd_hz", "fn_hz", "k_N_per_m", "c_Ns_per_m"):
+        assert np.isfinite(s["identified"][key]) and s["identified"][key] > 0, key
+    # The sequence: released, landed, ran after_impact_s (2.2 s) after the
+    # first contact, within one DEM step.
+    assert 0 < s["release_time_s"] < s["impact_time_s"]
+    assert abs(s["simulated_seconds"] - s["impact_time_s"] - 2.2) <= s["time_step_s"] * 1.0001
+    assert "identified (pia)" in stdout
+
+
+def test_energy_balance_closes_within_one_percent(drop):
+    # motor work + potential energy lost + the energy at the start = kinetic +
+    # elastic + dissipated (by kind). The coupling of rig, net and spheres is
+    # first order in the step; at small.yaml's step (0.075 T_R) the gap
+    # measured 0.62 %, halving with the step: 1 % is the issue's bound.
+    s = json.loads((drop[0] / "summary.json").read_text())
+    eb = s["energy_balance"]
+    assert abs(eb["relative_error"]) < 0.01, eb
+    assert eb["motor_work_j"] > 0 and eb["potential_lost_j"] > 0
+    assert eb["dissipated_spheres_j"] > 0 and eb["dissipated_carcass_j"] > 0
+
+
+def test_sensors_in_run_h5(drop):
+    out, _ = drop
+    s = json.loads((out / "summary.json").read_text())
+    with h5py.File(out / "run.h5") as f:
+        t = f["sensors/time_s"][:]
+        assert np.allclose(np.diff(t), 1.0 / 500.0, rtol=0, atol=1e-9)  # 500 Hz
+        n = len(t)
+        for name in ("accel_arm_mps2", "accel_record_mps2", "accel_centre_mps2", "wheel_angle_rad",
+                     "wheel_speed_rpm", "pad_force_n", "phase"):
+            assert f["sensors/" + name].shape == (n,), name
+        assert f["sensors/carcass_radius_m"].shape == (n, 4)
+        ang = f["sensors/wheel_angle_rad"][:]
+        assert ang.min() >= 0 and ang.max() < 2 * np.pi
+        rpm = f["sensors/wheel_speed_rpm"][:]
+        assert abs(np.median(rpm) - 131) < 2  # the motor holds the set speed
+        accel = f["sensors/accel_record_mps2"][:]
+        phase = f["sensors/phase"][:]
+        fall = accel[phase == 1]
+        # In the fall the record reads the hub's free fall on its arm: the
+        # trailing arm's lumped mass gives 0.9-1.05 g (docs/rig.md), never 0.
+        assert -11.0 < np.median(fall[len(fall) // 2:]) < -8.0
+        assert "config_text" in f.attrs and "code_version" in f.attrs
+        assert f["wheel/balance_j"].shape[0] == f["wheel/time_s"].shape[0]
+        assert s["identified"]["mass_kg"] == pytest.approx(s["wheel_mass_kg"])
+
+
+def test_record_goes_through_pfwheel_identify(drop):
+    out, _ = drop
+    s = json.loads((out / "summary.json").read_text())
+    r = run(["identify", str(out / "record.csv"), "--json"])
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    rec = j["records"][0]
+    for key in ("zeta", "fd_hz", "fn_hz", "k_N_per_m", "c_Ns_per_m"):
+        assert rec[key] == pytest.approx(s["identified"][key], rel=1e-12), key
