@@ -217,14 +217,14 @@ void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std
     ctx.fail("carcass.outer_radius_m", schema::format_number(w.carcass.outer_radius_m),
              "must exceed rim.radius_m = " + schema::format_number(w.rim.radius_m));
   if (!(w.drop.anti_alias_cutoff_hz < 0.5 * w.drop.sample_rate_hz))
-    ctx.fail("drop.anti_alias_cutoff_hz", schema::format_number(w.drop.anti_alias_cutoff_hz),
-             "must be below the Nyquist frequency, drop.sample_rate_hz / 2 = " +
+    ctx.fail("wheel_test.anti_alias_cutoff_hz", schema::format_number(w.drop.anti_alias_cutoff_hz),
+             "must be below the Nyquist frequency, wheel_test.sample_rate_hz / 2 = " +
                  schema::format_number(0.5 * w.drop.sample_rate_hz) + " Hz");
   if (!(w.drop.spin_max_s >= w.drop.spin_min_s))
-    ctx.fail("drop.spin_max_s", schema::format_number(w.drop.spin_max_s),
-             "must be at least drop.spin_min_s = " + schema::format_number(w.drop.spin_min_s));
+    ctx.fail("wheel_test.spin_max_s", schema::format_number(w.drop.spin_max_s),
+             "must be at least wheel_test.spin_min_s = " + schema::format_number(w.drop.spin_min_s));
   if (w.drop.radius_probe_angles_deg.empty())
-    ctx.fail("drop.radius_probe_angles_deg", "[]", "must list at least one angle");
+    ctx.fail("wheel_test.radius_probe_angles_deg", "[]", "must list at least one angle");
 }
 
 // The rolling drop test's config: a document of its own (top-level key

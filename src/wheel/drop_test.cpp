@@ -62,7 +62,7 @@ DropTest::DropTest(const WheelRunConfig& cfg)
   window_s_ = cfg.drop.rpm != 0.0 ? 60.0 / std::fabs(cfg.drop.rpm) : 0.5;
   const double fs_dem = 1.0 / model_.time_step.step_s;
   if (!(cfg.drop.anti_alias_cutoff_hz < 0.5 * cfg.drop.sample_rate_hz))
-    throw std::invalid_argument("drop.anti_alias_cutoff_hz must be below the Nyquist frequency of the samples");
+    throw std::invalid_argument("wheel_test.anti_alias_cutoff_hz must be below the Nyquist frequency of the samples");
   aa_ = ident::butter_lowpass(cfg.drop.anti_alias_order, cfg.drop.anti_alias_cutoff_hz, fs_dem);
   const std::size_t channels = 5 + cfg.drop.radius_probe_angles_deg.size();
   aa_state_.assign(channels, std::vector<double>(2 * aa_.size(), 0.0));

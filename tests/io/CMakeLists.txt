@@ -25,9 +25,13 @@ if(PFW_CLI_RUN_READY)
     if(ARGC GREATER 3)
       set(set_arg "${ARGV3}")
     endif()
+    set(path ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs/${config})
+    if(IS_ABSOLUTE ${config})
+      set(path ${config})
+    endif()
     add_test(NAME io.cli_bad_config.${name}
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:pfwheel>
-                     -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/bad_configs/${config}
+                     -DCONFIG=${path}
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bad_config_out/${name} "-DEXPECT=${expect}" "-DSET=${set_arg}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_config.cmake)
   endfunction()
@@ -55,4 +59,16 @@ if(PFW_CLI_RUN_READY)
                  "particles.count: value '1000000': the lattice inside wall" "particles.count=1000000")
   pfw_bad_config(bad_set_value good.yaml
                  "particles.count: value '-5': must be >= 1 (value from --set)" "particles.count=-5")
+  # Drop test configs (wheel_test:), through the same loader rules.
+  pfw_bad_config(wheel_bad_model wheel_bad_model.yaml
+                 "carcass.model: value 'chainmale': must be one of rigid, chainmail")
+  pfw_bad_config(wheel_unknown_key ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
+                 "--set wheel_test.rmp=44: no key 'wheel_test.rmp' in the config schema" "wheel_test.rmp=44")
+  pfw_bad_config(wheel_fill_too_full ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
+                 "fill.fill_pct: value '100': asks for 1500 spheres" "fill.fill_pct=100")
+  pfw_bad_config(wheel_aliasing ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
+                 "wheel_test.anti_alias_cutoff_hz: value '300': must be below the Nyquist frequency"
+                 "wheel_test.anti_alias_cutoff_hz=300")
+  pfw_bad_config(wheel_unknown_material ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
+                 "pad.material: value 'rubber': no material of that name" "pad.material=rubber")
 endif()

@@ -362,24 +362,43 @@ TEST(ConfigRules, MissingFile) {
   }
 }
 
-TEST(ConfigReference, DocsMatchTheSchema) {
-  // docs/config_reference.md carries the generated tables between two markers;
-  // regenerate with `pfw_io_tests --gtest_filter=ConfigReference.*` and
-  // PFW_WRITE_CONFIG_REFERENCE=1 in the environment.
+// docs/config_reference.md carries each generated reference between two
+// markers; regenerate with `pfw_io_tests --gtest_filter=ConfigReference.*`
+// and PFW_WRITE_CONFIG_REFERENCE=1 in the environment.
+void check_generated(const std::string& marker, const std::string& generated) {
   const auto path = std::filesystem::path(PFW_SOURCE_DIR) / "docs/config_reference.md";
   std::string doc = test::read_file(path);
-  const std::string begin = "<!-- BEGIN GENERATED: config_reference_markdown() -->\n";
+  const std::string begin = "<!-- BEGIN GENERATED: " + marker + " -->\n";
   const std::string end = "<!-- END GENERATED -->";
-  const auto b = doc.find(begin), e = doc.find(end);
-  ASSERT_NE(b, std::string::npos);
-  ASSERT_NE(e, std::string::npos);
-  const std::string generated = config_reference_markdown();
+  const auto b = doc.find(begin);
+  ASSERT_NE(b, std::string::npos) << marker;
+  const auto e = doc.find(end, b);
+  ASSERT_NE(e, std::string::npos) << marker;
   if (std::getenv("PFW_WRITE_CONFIG_REFERENCE")) {
     doc.replace(b + begin.size(), e - b - begin.size(), generated);
     write_file(path, doc);
   }
   EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), generated)
       << "docs/config_reference.md is out of date: regenerate it (see this test)";
+}
+
+TEST(ConfigReference, DocsMatchTheSchema) { check_generated("config_reference_markdown()", config_reference_markdown()); }
+
+TEST(ConfigReference, DocsMatchTheDropTestSchema) {
+  check_generated("wheel_config_reference_markdown()", wheel_config_reference_markdown());
+}
+
+// Every drop test config under configs/rdt/ loads.
+TEST(WheelConfig, TheShippedConfigsLoad) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(PFW_SOURCE_DIR) / "configs/rdt")) {
+    if (e.path().extension() != ".yaml") continue;
+    ASSERT_TRUE(is_wheel_test_config(e.path())) << e.path();
+    const wheel::WheelRunConfig c = load_wheel_config(e.path());
+    EXPECT_EQ(c.carcass.model, wheel::CarcassModel::chainmail) << e.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 9);  // eight thesis conditions and small.yaml
 }
 
 }  // namespace
