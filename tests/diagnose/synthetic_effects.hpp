@@ -335,8 +335,17 @@ inline EffectSpec draw(Effect e, unsigned seed) {
       s.friction_mps2 = U(0.5, 2.0);
       break;
     case Effect::contact_loss:
-      s.fn_hz = logU(3, 10);
-      s.zeta = U(0.05, 0.3);
+      // Redrawn until the wheel leaves the pad: at low fn and high zeta
+      // (fn < 3.4 Hz with zeta > 0.28, ~1 % of the box) the pad's damping
+      // force holds the wheel down and the record has no contact loss at all
+      // (it is a linear record, for which "none" is the right answer).
+      for (;;) {
+        s.fn_hz = logU(3, 10);
+        s.zeta = U(0.05, 0.3);
+        Generated probe;
+        response_after_impact(s, 0.0, probe);
+        if (probe.flight_samples > 0) break;
+      }
       break;
     case Effect::second_mode:
       // Redrawn until the coupled modes lie 1.5x apart and the upper one

@@ -91,6 +91,10 @@ TEST(DiagnoseGenerator, LinearRk4MatchesClosedForm) {
 TEST(DiagnoseGenerator, EffectsShowTheirOwnPhysics) {
   const auto cl = test::make_effect_drop(test::draw(test::Effect::contact_loss, 1));
   EXPECT_GT(cl.flight_samples, 5);  // the wheel leaves the pad
+  // Every contact_loss draw does (seeds 5095 and 5111 first drew fn 3.1-3.3
+  // Hz at zeta 0.29-0.3, where the pad's damping holds the wheel down).
+  for (unsigned seed = 5090; seed < 5115; ++seed)
+    EXPECT_GT(test::make_effect_drop(test::draw(test::Effect::contact_loss, seed)).flight_samples, 0) << seed;
   double lo = 1e9;
   for (double a : cl.record.accel_mps2) lo = std::min(lo, a);
   // No tension: never below -g beyond the engine lines (3 m/s^2) and 4 sigma of noise (0.8 m/s^2).
