@@ -484,8 +484,9 @@ Segment truncated(const Segment& s, std::size_t end) {
 //      grid point and the baseline are fitted directly as well (continuation
 //      can lose a record with few bounces);
 //   3. the impact of the best fit refined as for every candidate.
-// (The misses of the long sweep at 314bfc4 were all 1-5 samples off the
-// impact, or v0 from timefit's impact 4 % off, or g_r drifted to 8.7 m/s^2.)
+// (The 6 misses of the long sweep at 314bfc4 started 0-6 samples off the
+// impact, with v0 from timefit's impact up to 4.5 % off, and g_r drifted to
+// 8.1-9.1 m/s^2 in the continuation.)
 Fitted fit_contact(const Segment& s, const Fitted& base, const DiagnoseOptions& opt, double x_ref, double v_ref,
                    const Refine& r) {
   const auto kind = OdeModel::Kind::contact;
