@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "ident/models.hpp"
+
 #include "ident/butterworth.hpp"
 #include "ident/lm_fit.hpp"
 
@@ -57,9 +59,7 @@ protected:
 class LsdofModel : public SegmentModel {
 public:
   using SegmentModel::SegmentModel;
-  std::vector<std::string> param_names() const override {
-    return {"fn_hz", "zeta", "amplitude_mps2", "phase_rad", "offset_mps2"};
-  }
+  std::vector<std::string> param_names() const override { return ident::LsdofDropModel::lsdof_param_names(); }
   Eigen::VectorXd lower_bounds() const override;
   Eigen::VectorXd upper_bounds() const override;
   Eigen::VectorXd typical_scale() const override;

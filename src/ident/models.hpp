@@ -38,9 +38,12 @@ public:
   // the window; pre_level: the free-fall plateau (about -g) read off the record.
   LsdofDropModel(Sos sos, std::vector<double> raw_segment, std::size_t n_pre, double pre_level_mps2,
                  double dt_s, double fs_hz);
-  std::vector<std::string> param_names() const override {
+  // The LSDOF drop response's parameters, as every model of it names them
+  // (timefit here, the diagnosis's baseline).
+  static std::vector<std::string> lsdof_param_names() {
     return {"fn_hz", "zeta", "amplitude_mps2", "phase_rad", "offset_mps2"};
   }
+  std::vector<std::string> param_names() const override { return lsdof_param_names(); }
   Eigen::VectorXd lower_bounds() const override;
   Eigen::VectorXd upper_bounds() const override;
   Eigen::VectorXd typical_scale() const override;
