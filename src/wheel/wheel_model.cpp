@@ -218,8 +218,13 @@ WheelModel build_wheel(const WheelRunConfig& cfg, const RimPose& start) {
   out.rim_wall = 0;
   out.carcass_wall = 1;
 
-  out.carcass = std::make_unique<Carcass>(mesh, cfg.carcass, rim_r, mats, carcass_mat, pad_mat, rim_mat, ts.step_s, g,
-                                          start);
+  try {
+    out.carcass = std::make_unique<Carcass>(mesh, cfg.carcass, rim_r, mats, carcass_mat, pad_mat, rim_mat, ts.step_s,
+                                            g, start);
+  } catch (const std::invalid_argument& e) {  // links too stiff for the step
+    throw InputError(cfg.source_file, "carcass.link_stiffness_n_per_m",
+                     format_number(cfg.carcass.link_stiffness_n_per_m), e.what());
+  }
   if (chainmail) {  // the deformable mesh starts where the net's nodes are
     walls[1].vertices_m = out.carcass->positions();
     walls[1].vertex_velocities_mps = out.carcass->velocities();
