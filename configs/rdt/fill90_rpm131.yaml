@@ -37,7 +37,7 @@ fill:
   sphere_radius_m: 0.00635      # 0.5 in at max_count 21053
 pad: {material: hdpe}
 rig:                            # every figure ASSUMED: src/rig/rig.hpp, docs/rig.md
-  arm_length_m: 0.40
+  pivot_m: [-0.3698300150068948, -0.1524, 0]  # a 0.40 m arm, horizontal at touch-down
   accelerometer_fraction: 0.79202       # 1 / 1.2626 (thesis, App. A)
   arm_mass_kg: 3.0
   arm_inertia_kgm2: 0.04

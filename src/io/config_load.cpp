@@ -302,7 +302,8 @@ struct WheelSchema {
                 "anti-alias cutoff, Hz (below sample_rate_hz / 2)")
         .numbers("radius_probe_angles_deg", &wheel::DropConfig::radius_probe_angles_deg, Need::optional, schema::any(),
                  "lab-frame angles of the carcass radius sensors, degrees (0: +x, -90: down)");
-    rig.number("arm_length_m", &wheel::RigSetup::arm_length_m, Need::optional, gt(0), "pivot to hub, m (ASSUMED)")
+    rig.vec3("pivot_m", &wheel::RigSetup::pivot_m, Need::optional, VecKind::any,
+             "arm hinge relative to the hub centre at the hold, m; its distance is the arm length (ASSUMED)")
         .number("accelerometer_fraction", &wheel::RigSetup::accelerometer_fraction, Need::optional, open_closed(0, 1),
                 "accelerometer distance from the pivot / arm length (thesis: 1 / 1.2626)")
         .number("arm_mass_kg", &wheel::RigSetup::arm_mass_kg, Need::optional, gt(0), "kg (ASSUMED)")

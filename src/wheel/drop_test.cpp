@@ -13,7 +13,7 @@ rig::RigConfig rig_config(const WheelRunConfig& cfg, const RimPose& start, const
   rig::RigConfig r;
   const RigSetup& s = cfg.rig;
   r.hub_start_m = start.centre_m;
-  r.pivot_m = rig::trailing_pivot_m(start.centre_m, s.arm_length_m, cfg.drop.drop_height_m);
+  r.pivot_m = start.centre_m + k::Vec3{s.pivot_m[0], s.pivot_m[1], s.pivot_m[2]};
   r.accelerometer_fraction = s.accelerometer_fraction;
   r.arm_mass_kg = s.arm_mass_kg;
   r.arm_inertia_kgm2 = s.arm_inertia_kgm2;

@@ -93,10 +93,12 @@ struct DropConfig {
 };
 
 // The rig as the config gives it (src/rig/rig.hpp has the model and the
-// basis of each default). The pivot is placed from the arm length: forward
-// of the hub, the arm horizontal at touch-down (rig::trailing_pivot_m).
+// basis of each default).
 struct RigSetup {
-  double arm_length_m = 0.40;  // ASSUMED (rig.hpp)
+  // The arm's hinge relative to the hub centre at the hold, lab frame; the
+  // arm length is its distance. ASSUMED: a 0.40 m arm forward of the hub,
+  // horizontal once the hub has dropped the 6 in (rig::trailing_pivot_m).
+  Vec3Array pivot_m{rig::RigConfig{}.pivot_m.x, rig::RigConfig{}.pivot_m.y, rig::RigConfig{}.pivot_m.z};
   double accelerometer_fraction = rig::RigConfig{}.accelerometer_fraction;
   double arm_mass_kg = rig::RigConfig{}.arm_mass_kg;
   double arm_inertia_kgm2 = rig::RigConfig{}.arm_inertia_kgm2;
