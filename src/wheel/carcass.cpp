@@ -176,8 +176,6 @@ void Carcass::contacts(const std::vector<k::Vec3>& x, const std::vector<k::Vec3>
 
 void Carcass::begin_step(const RimPose& pose, const Pad& pad) {
   pad_ = pad;
-  x_start_ = net_.positions();
-  f_start_ = f_spheres_;
   sub_pose_ = pose;
   for (std::size_t i = 0; i < net_.nodes(); ++i) {
     const auto n = static_cast<std::uint32_t>(i);
@@ -189,17 +187,8 @@ void Carcass::begin_step(const RimPose& pose, const Pad& pad) {
 }
 
 void Carcass::end_step(const std::vector<k::Vec3>& sphere_forces_n) {
-  if (!sphere_forces_n.empty()) {
-    f_spheres_ = sphere_forces_n;
-    net_.set_external_forces(sphere_forces_n);
-  }
+  if (!sphere_forces_n.empty()) net_.set_external_forces(sphere_forces_n);
   net_.second_half(dem_step_s_, gravity_mps2_);
-  // Work of the spheres on the free nodes over the step (trapezoid in force).
-  if (sphere_forces_n.empty() || f_start_.empty()) return;
-  const std::vector<k::Vec3>& x = net_.positions();
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (!net_.is_fixed(static_cast<std::uint32_t>(i)))
-      sphere_work_j_ += 0.5 * k::dot(f_start_[i] + sphere_forces_n[i], x[i] - x_start_[i]);
 }
 
 CarcassEnergy Carcass::energy() const {
@@ -210,7 +199,6 @@ CarcassEnergy Carcass::energy() const {
   e.elastic_contacts_j = contact_elastic_j_;
   e.dissipated_links_j = net_.dissipated_j();
   e.dissipated_contacts_j = contact_dissipated_j_;
-  e.work_by_spheres_j = sphere_work_j_;
   e.stiffness_work_j = contact_stiffness_work_j_;
   return e;
 }

@@ -48,7 +48,6 @@ struct Pad {
 struct CarcassEnergy {
   double kinetic_j = 0, potential_j = 0, elastic_links_j = 0, elastic_contacts_j = 0;
   double dissipated_links_j = 0, dissipated_contacts_j = 0;
-  double work_by_spheres_j = 0;   // work of the spheres' forces on the free nodes
   double stiffness_work_j = 0;    // the Mindlin springs' own imbalance in pad and rim contacts (diagnostics.hpp)
 };
 
@@ -117,9 +116,7 @@ private:
   double rim_torque_nm_ = 0, pad_force_n_ = 0;
   int pad_contacts_ = 0;
   double step_limit_s_ = 1e300;
-  std::vector<k::Vec3> x_start_, f_start_;  // node positions and sphere forces at the step's start
-  std::vector<k::Vec3> f_spheres_;          // the spheres' forces of the last evaluation
-  double contact_elastic_j_ = 0, contact_dissipated_j_ = 0, contact_stiffness_work_j_ = 0, sphere_work_j_ = 0;
+  double contact_elastic_j_ = 0, contact_dissipated_j_ = 0, contact_stiffness_work_j_ = 0;
 };
 
 }  // namespace pfw::wheel
