@@ -95,3 +95,12 @@ def test_record_goes_through_pfwheel_identify(drop):
     rec = j["records"][0]
     for key in ("zeta", "fd_hz", "fn_hz", "k_N_per_m", "c_Ns_per_m"):
         assert rec[key] == pytest.approx(s["identified"][key], rel=1e-12), key
+
+
+def test_plot_drop_writes_a_figure(drop):
+    out, _ = drop
+    png = out / "drop.png"
+    r = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "postproc", "plot_drop.py"), str(out), "-o", str(png)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert png.stat().st_size > 10_000  # a real figure, not an empty canvas
