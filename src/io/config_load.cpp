@@ -33,20 +33,30 @@ const char* name_of(const std::vector<std::pair<std::string, E>>& table, E value
   return "?";
 }
 
-// Rules that span keys or sections, run once the whole scene is read.
-void check_scene(SceneConfig& s, const schema::Context& ctx, const std::string&) {
+// The material table's names, each checked to be unique; and a check that
+// a reference names one of them.
+struct MaterialNames {
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < s.materials.size(); ++i) {
-    for (const auto& n : names)
-      if (n == s.materials[i].name)
-        ctx.fail("materials[" + std::to_string(i) + "].name", n, "material names must be unique");
-    names.push_back(s.materials[i].name);
+  const schema::Context& ctx;
+  MaterialNames(const std::vector<MaterialConfig>& materials, const schema::Context& c) : ctx(c) {
+    for (std::size_t i = 0; i < materials.size(); ++i) {
+      for (const auto& n : names)
+        if (n == materials[i].name)
+          ctx.fail("materials[" + std::to_string(i) + "].name", n, "material names must be unique");
+      names.push_back(materials[i].name);
+    }
   }
-  const auto known_material = [&](const std::string& path, const std::string& name) {
+  void require(const std::string& path, const std::string& name) const {
     for (const auto& n : names)
       if (n == name) return;
     ctx.fail(path, name, "no material of that name (defined: " + schema::join(names, ", ") + ")");
-  };
+  }
+};
+
+// Rules that span keys or sections, run once the whole scene is read.
+void check_scene(SceneConfig& s, const schema::Context& ctx, const std::string&) {
+  const MaterialNames materials(s.materials, ctx);
+  const auto known_material = [&](const std::string& path, const std::string& name) { materials.require(path, name); };
   known_material("particles.material", s.particles.material);
 
   bool has_cylinder = false;
@@ -197,18 +207,8 @@ const std::vector<std::pair<std::string, wheel::CarcassModel>> kCarcassModels{
 
 // Rules across the drop test's sections.
 void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std::string&) {
-  std::vector<std::string> names;
-  for (std::size_t i = 0; i < w.materials.size(); ++i) {
-    for (const auto& n : names)
-      if (n == w.materials[i].name)
-        ctx.fail("materials[" + std::to_string(i) + "].name", n, "material names must be unique");
-    names.push_back(w.materials[i].name);
-  }
-  const auto known = [&](const std::string& path, const std::string& name) {
-    for (const auto& n : names)
-      if (n == name) return;
-    ctx.fail(path, name, "no material of that name (defined: " + schema::join(names, ", ") + ")");
-  };
+  const MaterialNames materials(w.materials, ctx);
+  const auto known = [&](const std::string& path, const std::string& name) { materials.require(path, name); };
   known("fill.material", w.fill.material);
   known("carcass.material", w.carcass.material);
   known("rim.material", w.rim.material);

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "../analytic/drop_disturbances.hpp"
 #include "ident/record.hpp"
 
 namespace pfw::test {
@@ -234,21 +235,16 @@ inline Generated make_effect_drop(const EffectSpec& s) {
   const double t_imp = double(n_imp) / s.fs_hz;
   const auto after = response_after_impact(s, t_imp, out);
   const std::size_t n = n_imp + after.size();
-  std::mt19937_64 rng(s.seed);
-  std::normal_distribution<double> noise(0.0, s.noise_sd_mps2);
-  std::uniform_real_distribution<double> ph(0.0, 2.0 * std::numbers::pi);
-  const double p35 = ph(rng), p70 = ph(rng);
   for (std::size_t i = 0; i < n; ++i) {
     const double t = double(i) / s.fs_hz;
     double a;
     if (i < std::size_t(s.hold_s * s.fs_hz)) a = 0.0;
     else if (i < n_imp) a = -s.g;
     else a = after[i - n_imp];
-    a += noise(rng) + s.line35_mps2 * std::sin(2 * std::numbers::pi * 35.0 * t + p35) +
-         s.line70_mps2 * std::sin(2 * std::numbers::pi * 70.0 * t + p70);
     r.time_s.push_back(t);
     r.accel_mps2.push_back(a);
   }
+  pfw::testing::add_drop_disturbances(r.accel_mps2, s.fs_hz, s.seed, {s.noise_sd_mps2, s.line35_mps2, s.line70_mps2});
   if (s.write_angle) {
     std::vector<double> th(n);
     const double two_pi = 2 * std::numbers::pi;

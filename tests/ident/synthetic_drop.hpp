@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "../analytic/drop_disturbances.hpp"
 #include "ident/record.hpp"
 
 namespace pfw::test {
@@ -58,21 +59,16 @@ inline ident::Record make_drop(const DropSpec& s) {
   ident::Record r;
   const double t_imp = impact_time(s);
   const auto n = std::size_t((t_imp + s.after_s) * s.fs_hz);
-  std::mt19937_64 rng(s.seed);
-  std::normal_distribution<double> noise(0.0, s.noise_sd_mps2);
-  std::uniform_real_distribution<double> ph(0.0, 2.0 * std::numbers::pi);
-  const double p35 = ph(rng), p70 = ph(rng);
   for (std::size_t i = 0; i < n; ++i) {
     const double t = double(i) / s.fs_hz;
     double a;
     if (t < s.hold_s) a = 0.0;
     else if (t < t_imp) a = -s.g;
     else a = drop_accel_after_impact(s, t - t_imp);
-    a += noise(rng) + s.line35_mps2 * std::sin(2 * std::numbers::pi * 35.0 * t + p35) +
-         s.line70_mps2 * std::sin(2 * std::numbers::pi * 70.0 * t + p70);
     r.time_s.push_back(t);
     r.accel_mps2.push_back(a);
   }
+  pfw::testing::add_drop_disturbances(r.accel_mps2, s.fs_hz, s.seed, {s.noise_sd_mps2, s.line35_mps2, s.line70_mps2});
   auto put = [&r](const char* key, double v) {
     char b[40];
     std::snprintf(b, sizeof b, "%.17g", v);
