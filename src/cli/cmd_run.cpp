@@ -33,9 +33,7 @@ int run_command(const RunArgs& a, const std::string& command_line) {
   const int threads = set_threads(a.threads);
   Simulation& sim = *ls.scene.sim;
   const SceneConfig& cfg = ls.config;
-  const std::filesystem::path out =
-      a.out_dir.empty() ? std::filesystem::path("out") / std::filesystem::path(a.config).stem()
-                        : std::filesystem::path(a.out_dir);
+  const std::filesystem::path out = output_dir(a.config, a.out_dir);
   const auto total_steps = static_cast<std::int64_t>(std::ceil(cfg.time.duration_s / sim.step_s() - 1e-9));
   if (!a.quiet) {
     std::printf("pfwheel %s: %s\n", kVersion, a.config.c_str());
@@ -44,14 +42,7 @@ int run_command(const RunArgs& a, const std::string& command_line) {
     std::printf("  %lld steps to %.4g s; output in %s\n", static_cast<long long>(total_steps), cfg.time.duration_s,
                 out.string().c_str());
   }
-  io::RunInfo info;
-  info.code_version = kVersion;
-  info.threads = threads;
-  info.time_step_s = sim.step_s();
-  info.rayleigh_time_s = ls.scene.time_step.rayleigh_time_s;
-  info.particles = static_cast<std::int64_t>(sim.particles().size());
-  for (const Wall& w : sim.walls()) info.wall_names.push_back(w.name);
-  info.command_line = command_line;
+  const io::RunInfo info = run_info(sim, ls.scene.time_step.rayleigh_time_s, threads, command_line);
   io::RunWriter writer(out, cfg, info);
 
   install_stop_handlers();

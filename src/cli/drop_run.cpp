@@ -65,8 +65,7 @@ int run_drop_test(const std::string& config, const std::vector<std::string>& ove
   // fits, the step is stable): still before anything is written.
   wheel::DropTest test(cfg);
   const Simulation& sim = test.sim();
-  const std::filesystem::path out =
-      out_dir.empty() ? std::filesystem::path("out") / std::filesystem::path(config).stem() : std::filesystem::path(out_dir);
+  const std::filesystem::path out = output_dir(config, out_dir);
   const wheel::WheelModel& model = test.model();
   if (!quiet) {
     std::printf("pfwheel %s: rolling drop test %s\n", kVersion, config.c_str());
@@ -78,14 +77,7 @@ int run_drop_test(const std::string& config, const std::vector<std::string>& ove
     std::printf("  %.4g rpm, drop %.4g m, wheel mass %.4g kg; output in %s\n", cfg.drop.rpm, cfg.drop.drop_height_m,
                 test.wheel_mass_kg(), out.string().c_str());
   }
-  io::RunInfo info;
-  info.code_version = kVersion;
-  info.threads = threads;
-  info.time_step_s = sim.step_s();
-  info.rayleigh_time_s = model.time_step.rayleigh_time_s;
-  info.particles = static_cast<std::int64_t>(sim.particles().size());
-  for (const Wall& w : sim.walls()) info.wall_names.push_back(w.name);
-  info.command_line = command_line;
+  const io::RunInfo info = run_info(sim, model.time_step.rayleigh_time_s, threads, command_line);
   io::RunWriter writer(out, cfg.source_file, cfg.source_text, info);
   const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
   const int sensors = writer.add_table(

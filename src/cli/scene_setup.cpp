@@ -1,5 +1,7 @@
 #include "cli/scene_setup.hpp"
 
+#include "pfw/version.hpp"
+
 #include <omp.h>
 #include <unistd.h>
 
@@ -73,6 +75,23 @@ void Progress::update(double time_s, std::int64_t steps_done) {
 
 void Progress::finish() {
   if (active_) { std::printf("\n"); std::fflush(stdout); }
+}
+
+io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line) {
+  io::RunInfo info;
+  info.code_version = kVersion;
+  info.threads = threads;
+  info.time_step_s = sim.step_s();
+  info.rayleigh_time_s = rayleigh_time_s;
+  info.particles = static_cast<std::int64_t>(sim.particles().size());
+  for (const Wall& w : sim.walls()) info.wall_names.push_back(w.name);
+  info.command_line = command_line;
+  return info;
+}
+
+std::filesystem::path output_dir(const std::string& config_file, const std::string& out_dir) {
+  return out_dir.empty() ? std::filesystem::path("out") / std::filesystem::path(config_file).stem()
+                         : std::filesystem::path(out_dir);
 }
 
 }  // namespace pfw::cli

@@ -3,11 +3,13 @@
 // and particle files it names, build the scene, set the thread count, and
 // catch SIGINT/SIGTERM so a long run stops cleanly with its output intact.
 #include <atomic>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "core/scene.hpp"
 #include "core/scene_config.hpp"
+#include "io/run_writer.hpp"
 
 namespace pfw::cli {
 
@@ -18,6 +20,13 @@ struct LoadedScene {
 
 // Everything that can fail on bad input happens here, before any output.
 LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides);
+
+// What every run's output records about itself: code version, threads,
+// step, particles, walls, command line.
+io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line);
+
+// --out, or out/<config name> when none is given.
+std::filesystem::path output_dir(const std::string& config_file, const std::string& out_dir);
 
 // threads <= 0: leave OpenMP's default (OMP_NUM_THREADS or all cores).
 int set_threads(int threads);

@@ -25,6 +25,7 @@ k::Vec3 rotate_z(k::Vec3 v, double th) {
 }  // namespace
 
 k::Vec3 RimPose::place(k::Vec3 p0) const { return centre_m + rotate_z(p0, angle_rad); }
+k::Vec3 RimPose::to_rim_frame(k::Vec3 p) const { return rotate_z(p - centre_m, -angle_rad); }
 k::Vec3 RimPose::velocity_at(k::Vec3 p) const { return velocity_mps + omega_radps * k::cross(kAxle, p - centre_m); }
 
 Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_radius_m, const MaterialTable& mats,
@@ -37,8 +38,7 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
   // stable at 4 DEM steps (omega_link dt = 0.5; stable_step_s scales as
   // 1 / sqrt(k)): a node also carries the spheres' contacts and may touch the
   // rim or the pad (up to omega dt = 1, step_limit_s), and the sum must stay
-  // well inside velocity Verlet's omega dt < 2. At a factor 2 alone the net
-  // went unstable where sidewall nodes met the rim at 131 rpm (full scale).
+  // well inside velocity Verlet's omega dt < 2.
   net_ = make_chainmail(mesh_, cfg.areal_density_kg_per_m2, 1.0, 0.0);
   const double dt_unit_k = net_.stable_step_s();  // at k = 1 N/m
   double k_link = cfg.link_stiffness_n_per_m;
@@ -78,7 +78,6 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
   rim_hist_.assign(nn, {});
   pad_touch_.assign(nn, 0);
   rim_touch_.assign(nn, 0);
-  step_limit_s_ = step_limit_s(mesh_, cfg, mats, carcass_material, pad_material, rim_material);
   sub_pose_ = start;
   net_.set_contact_hook([this](const std::vector<k::Vec3>& x, const std::vector<k::Vec3>& v, std::vector<k::Vec3>& f,
                                double dt) { contacts(x, v, f, dt); });

@@ -32,8 +32,10 @@ namespace pfw::wheel {
 struct RimPose {
   k::Vec3 centre_m, velocity_mps;
   double angle_rad = 0, omega_radps = 0;
-  // Where a point given in the reference pose (hub at the origin, angle 0) is now.
+  // Where a point given in the reference pose (hub at the origin, angle 0) is
+  // now, and back: a lab point in the rim frame.
   k::Vec3 place(k::Vec3 p0) const;
+  k::Vec3 to_rim_frame(k::Vec3 p) const;
   k::Vec3 velocity_at(k::Vec3 p) const;
 };
 
@@ -65,11 +67,10 @@ public:
   void end_step(const std::vector<k::Vec3>& sphere_forces_n);
   // The largest DEM step for which a free node's contact with the pad or the
   // rim stays resolved (2 / omega with a factor of 2; omega of the lightest
-  // node on the contact's Hertz stiffness at a node load of 400 N, carcass.cpp).
-  // Infinite for the rigid model, whose nodes ride with the hub.
-  double step_limit_s() const { return step_limit_s_; }
-  // The step limit a carcass of this mesh and config would have (before one
-  // is built, to choose the DEM step).
+  // node on the contact's Hertz stiffness at a node load of 400 N, carcass.cpp),
+  // for a carcass of this mesh and config: the DEM step is chosen with it
+  // before the carcass is built. Infinite for the rigid model, whose nodes
+  // ride with the hub.
   static double step_limit_s(const CarcassMesh& mesh, const CarcassConfig& cfg, const MaterialTable& mats,
                              int carcass_material, int pad_material, int rim_material);
 
@@ -115,7 +116,6 @@ private:
   k::Vec3 rim_force_n_;
   double rim_torque_nm_ = 0, pad_force_n_ = 0;
   int pad_contacts_ = 0;
-  double step_limit_s_ = 1e300;
   double contact_elastic_j_ = 0, contact_dissipated_j_ = 0, contact_stiffness_work_j_ = 0;
 };
 

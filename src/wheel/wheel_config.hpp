@@ -35,8 +35,8 @@ struct CarcassConfig {
   double areal_density_kg_per_m2 = 5.0;
   // Axial stiffness of one taut link, N/m. 0: the stiffest for which the net
   // alone is stable at 4 DEM steps (carcass.cpp). The real mesh is far
-  // stiffer than an explicit step resolves; docs/wheel.md gives the stretch
-  // this costs and a stiffness study.
+  // stiffer than an explicit step resolves; docs/wheel.md says how much the
+  // identified model depends on it.
   double link_stiffness_n_per_m = 0.0;
   // Link dashpot as a fraction of the critical damping of two nodes on one
   // link, 2 sqrt(k m / 2): the rings' rattle and friction, ASSUMED.

@@ -14,11 +14,6 @@ namespace pfw::wheel {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-k::Vec3 rotate_z(k::Vec3 v, double th) {
-  const double c = std::cos(th), s = std::sin(th);
-  return {c * v.x - s * v.y, s * v.x + c * v.y, v.z};
-}
-
 int material_index(const WheelRunConfig& cfg, const MaterialTable& mats, const std::string& key,
                    const std::string& name) {
   try {
@@ -269,7 +264,7 @@ std::int64_t count_escaped(const Particles& p, const Carcass& carcass, const Car
   for (std::size_t ia = 0; ia < n_around; ++ia) {
     auto& poly = sections[ia];
     for (std::size_t im = 0; im < rows; ++im) {
-      const k::Vec3 l = rotate_z(x[im * n_around + ia] - pose.centre_m, -pose.angle_rad);
+      const k::Vec3 l = pose.to_rim_frame(x[im * n_around + ia]);
       poly.emplace_back(std::hypot(l.x, l.y), l.z);
     }
     poly.emplace_back(rim_radius_m, poly.back().second);
@@ -288,7 +283,7 @@ std::int64_t count_escaped(const Particles& p, const Carcass& carcass, const Car
   const k::Vec3 dir{0.5772156649, 0.3183098862, 0.7071067812};  // no special direction: misses edges
   for (std::size_t i = 0; i < p.size(); ++i) {
     const k::Vec3 c{p.x_m[i], p.y_m[i], p.z_m[i]};
-    const k::Vec3 l = rotate_z(c - pose.centre_m, -pose.angle_rad);
+    const k::Vec3 l = pose.to_rim_frame(c);
     double th = std::atan2(l.y, l.x);
     if (th < 0.0) th += 2.0 * kPi;
     const auto lo = static_cast<std::size_t>(std::floor(th / step)) % n_around;

@@ -20,18 +20,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-k::Vec3 rim_frame(const RimPose& p, k::Vec3 x) {
-  const k::Vec3 d = x - p.centre_m;
-  const double c = std::cos(-p.angle_rad), s = std::sin(-p.angle_rad);
-  return {c * d.x - s * d.y, s * d.x + c * d.y, d.z};
-}
-
-struct SpinUpResult {
-  double centroid_offset_m;  // the charge's centre of mass from the axle, mean over the window
-  double pressed_share;      // spheres that moved less than a diameter in the rim frame
-};
-
-SpinUpResult spin_up(double rpm) {
+// Share of spheres that moved less than a diameter in the rim frame.
+double pressed_share(double rpm) {
   WheelRunConfig cfg = io::load_wheel_config(
       PFW_SOURCE_DIR "/configs/rdt/small.yaml",
       {"wheel_test.rpm=" + std::to_string(rpm), "fill.fill_pct=50", "wheel_test.spin_min_s=10",
@@ -42,28 +32,18 @@ SpinUpResult spin_up(double rpm) {
   const Particles& p0 = test.sim().particles();
   std::vector<std::pair<std::int64_t, k::Vec3>> before;
   for (std::size_t i = 0; i < p0.size(); ++i)
-    before.emplace_back(p0.id[i], rim_frame(test.pose(), {p0.x_m[i], p0.y_m[i], p0.z_m[i]}));
-  double offset_sum = 0.0;
-  int samples = 0;
-  while (test.time_s() < settle_s + window_s) {
-    test.step();
-    const Particles& q = test.sim().particles();
-    k::Vec3 c{};
-    for (std::size_t i = 0; i < q.size(); ++i) c += k::Vec3{q.x_m[i], q.y_m[i], 0.0};
-    c = (1.0 / static_cast<double>(q.size())) * c;
-    offset_sum += std::hypot(c.x - test.pose().centre_m.x, c.y - test.pose().centre_m.y);
-    ++samples;
-  }
+    before.emplace_back(p0.id[i], test.pose().to_rim_frame({p0.x_m[i], p0.y_m[i], p0.z_m[i]}));
+  while (test.time_s() < settle_s + window_s) test.step();
   EXPECT_EQ(test.phase(), DropPhase::hold);  // never released
   EXPECT_EQ(test.escaped(), 0);
   const Particles& p = test.sim().particles();
   std::vector<k::Vec3> after(p.size() + 1);
   for (std::size_t i = 0; i < p.size(); ++i)
-    after[static_cast<std::size_t>(p.id[i])] = rim_frame(test.pose(), {p.x_m[i], p.y_m[i], p.z_m[i]});
+    after[static_cast<std::size_t>(p.id[i])] = test.pose().to_rim_frame({p.x_m[i], p.y_m[i], p.z_m[i]});
   const double d = 2.0 * test.model().sphere_radius_m;
   int pressed = 0;
   for (const auto& [id, x] : before) pressed += k::norm(after[static_cast<std::size_t>(id)] - x) < d;
-  return {offset_sum / samples, static_cast<double>(pressed) / static_cast<double>(before.size())};
+  return static_cast<double>(pressed) / static_cast<double>(before.size());
 }
 
 double froude(double rpm) {
@@ -73,27 +53,25 @@ double froude(double rpm) {
 
 // 131 rpm: Fr = 5.9, the thesis's top speed. Centrifuged, a sphere keeps its
 // place on the carcass; those that move are the inner layers, still
-// compacting and sloshing 1 s into the spin (measured: 64 % stay put over
-// the quarter turn, 81 % over a whole turn). The criterion, "most",
+// compacting and sloshing 1 s into the spin (measured: 68 % stay put over
+// the quarter turn). The criterion, "most",
 // is the bound: a charge that had not locked would move nearly all.
 TEST(SpinUp, WellAboveDavisTheChargeTurnsWithTheWheel) {
   ASSERT_GT(froude(131), 4.0);
-  const SpinUpResult r = spin_up(131);
-  std::printf("131 rpm (Fr %.2f): centroid %.4f m off the axle, %.1f %% of the spheres pressed\n", froude(131),
-              r.centroid_offset_m, 100.0 * r.pressed_share);
-  EXPECT_GT(r.pressed_share, 0.50);
+  const double share = pressed_share(131);
+  std::printf("131 rpm (Fr %.2f): %.1f %% of the spheres pressed\n", froude(131), 100.0 * share);
+  EXPECT_GT(share, 0.50);
 }
 
 // 15 rpm: Fr = 0.08. The charge slumps at the bottom; in the rim frame the
 // spheres stay with the lab's bottom or flow down its surface while the rim
-// turns under them (measured: 11 % stay put, those caught in the limp
+// turns under them (measured: 0.5 % stay put, those caught in the limp
 // carcass's folds). "They tumble": no majority stays.
 TEST(SpinUp, WellBelowDavisTheChargeTumbles) {
   ASSERT_LT(froude(15), 0.1);
-  const SpinUpResult r = spin_up(15);
-  std::printf("15 rpm (Fr %.3f): centroid %.4f m off the axle, %.1f %% of the spheres pressed\n", froude(15),
-              r.centroid_offset_m, 100.0 * r.pressed_share);
-  EXPECT_LT(r.pressed_share, 0.50);
+  const double share = pressed_share(15);
+  std::printf("15 rpm (Fr %.3f): %.1f %% of the spheres pressed\n", froude(15), 100.0 * share);
+  EXPECT_LT(share, 0.50);
 }
 
 }  // namespace
