@@ -1,8 +1,16 @@
 #pragma once
 // Neighbour search on a uniform cell grid with a Verlet skin.
 //
-// Cells are at least the largest interaction distance (2 r_max + skin) wide,
-// so every pair within reach lies in the same or an adjacent cell. The grid
+// Each particle carries its own half skin h_i, and a pair is listed when
+// |x_i - x_j| < r_i + r_j + h_i + h_j: the list then stays valid while every
+// particle is within its own h_i of where it was (Simulation::needs_rebuild).
+// Most particles have the base half skin; a few fast ones ("wide" particles,
+// h_i above the base) get more, so that they do not force a rebuild of the
+// whole list every few steps (Simulation::choose_half_skins).
+//
+// Cells are at least 2 r_max + 2 h_base wide, so every pair of base
+// particles within reach lies in the same or an adjacent cell; a wide
+// particle searches as many cells around it as its reach needs. The grid
 // covers the particles' bounding box at build time. Pairs come out as a half
 // list (i < j) sorted by (i, j), built in fixed blocks of particles whose
 // results are concatenated in block order: the list is the same whatever the
@@ -27,9 +35,11 @@ public:
   // relative order): for cache locality of the force loops.
   std::vector<std::size_t> spatial_order() const;
 
-  // All pairs with |x_i - x_j| < r_i + r_j + skin, using the last bin().
+  // All pairs with |x_i - x_j| < r_i + r_j + h_i + h_j (h: half_skin_m, each
+  // >= half_skin_base_m), using the last bin(), whose cells must be at least
+  // 2 r_max + 2 half_skin_base_m wide.
   void build_pairs(const double* x, const double* y, const double* z, const double* radius,
-                   std::size_t n, double skin_m, PairList& out) const;
+                   const double* half_skin_m, std::size_t n, double half_skin_base_m, PairList& out) const;
 
 private:
   double lo_[3] = {0, 0, 0};

@@ -120,6 +120,7 @@ BuiltScene build_scene(const SceneConfig& cfg, const std::vector<TriangleMesh>& 
   sp.skin_m = cfg.neighbour.skin_m > 0.0 ? cfg.neighbour.skin_m : 0.25 * 2.0 * cfg.particles.radius_m;
   if (cfg.neighbour.skin_m <= 0.0 && cfg.particles.radius_m <= 0.0) sp.skin_m = 0.5 * rmin;
   sp.sort_every_builds = cfg.neighbour.sort_every_builds;
+  sp.adaptive_skin = cfg.neighbour.adaptive_skin;
   sp.gravity_mps2 = v3(cfg.gravity_mps2);
   out.sim = std::make_unique<Simulation>(std::move(parts), make_walls(cfg, meshes, names), std::move(mats), sp);
   return out;

@@ -100,6 +100,7 @@ struct ParticlesConfig {
 struct NeighbourConfig {
   double skin_m = 0.0;                    // 0: 0.25 * particle diameter (the decks' 0.25 d)
   int sort_every_builds = 10;             // spatial re-sort of particles, for cache locality
+  bool adaptive_skin = true;              // wider skins for the few fast particles (Simulation::choose_half_skins)
 };
 
 struct TimeConfig {

@@ -113,17 +113,18 @@ void Simulation::kick_drift() {
 }
 
 // The neighbour list stays valid while no pair that was out of reach at the
-// build can have come into contact. A pair's distance is unchanged by any
-// rigid motion of the whole bed, so displacements are measured relative to a
-// reference rigid motion: if every particle is within skin/2 of where that
-// motion would have carried it, every distance changed by less than the
-// skin. The references tried are the lab frame and the motion of each
+// build can have come into contact. A pair (i, j) is listed when it is
+// within r_i + r_j + h_i + h_j (h: each particle's half skin), and a pair's
+// distance is unchanged by any rigid motion of the whole bed, so
+// displacements d_i are measured relative to a reference rigid motion: if
+// every particle has d_i <= h_i, no unlisted pair can have closed the gap of
+// h_i + h_j. The references tried are the lab frame and the motion of each
 // moving wall; a centrifuged charge riding with its drum (or wheel) then
 // keeps its list for many revolutions' worth of steps instead of rebuilding
 // every few steps (which the lab-frame test, the one LAMMPS and LIGGGHTS use,
-// would demand). Mesh candidates (particle to triangle) stay valid while the
-// particle's and the triangle's displacements in the same frame add up to
-// less than the skin; a triangle's points move by a barycentric mix of its
+// would demand). Mesh candidates (triangles within r_i + 2 h_i) stay valid
+// while the particle's and the triangle's displacements in the same frame add
+// up to at most 2 h_i; a triangle's points move by a barycentric mix of its
 // vertices' displacements (the frame maps are affine), so its vertices bound it.
 Simulation::FrameMap Simulation::frame_map(std::size_t f) const {
   FrameMap m;
@@ -156,26 +157,80 @@ bool Simulation::needs_rebuild() const {
   const int nf = static_cast<int>(frame_wall_.size());
   FrameMap maps[kMaxFrames];
   for (int f = 0; f < nf; ++f) maps[f] = frame_map(static_cast<std::size_t>(f));
-  double max2[kMaxFrames] = {0, 0, 0, 0};  // max is order-independent: safe across threads
-#pragma omp parallel for schedule(static) reduction(max : max2[:kMaxFrames]) if (n >= kParallelMin)
+  // Per frame: the largest d_i^2 - h_i^2 (> 0: a particle left its skin) and,
+  // with meshes, the smallest margin 2 h_i - d_i left for the mesh's motion.
+  // Max and min are order-independent: safe across threads.
+  double over[kMaxFrames], margin[kMaxFrames];
+  for (std::size_t f = 0; f < kMaxFrames; ++f) { over[f] = -1e300; margin[f] = 1e300; }
+  const bool mesh = any_mesh_;
+#pragma omp parallel for schedule(static) reduction(max : over[:kMaxFrames]) reduction(min : margin[:kMaxFrames]) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
+    const double h = half_skin_m_[i];
     for (int f = 0; f < nf; ++f) {
       const k::Vec3 e = maps[f].apply({xref_[i], yref_[i], zref_[i]});
       const double dx = parts_.x_m[i] - e.x, dy = parts_.y_m[i] - e.y, dz = parts_.z_m[i] - e.z;
-      max2[f] = std::max(max2[f], dx * dx + dy * dy + dz * dz);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      over[f] = std::max(over[f], d2 - h * h);
+      if (mesh) margin[f] = std::min(margin[f], 2.0 * h - std::sqrt(d2));
     }
   }
   for (int f = 0; f < nf; ++f) {
-    const double dmax = std::sqrt(max2[f]);
-    if (2.0 * dmax > p_.skin_m) continue;  // a pair can close by twice the largest displacement
+    if (over[f] > 0.0) continue;
     bool mesh_ok = true;
     for (std::size_t wi = 0; wi < walls_.size() && mesh_ok; ++wi)
       if (walls_[wi].kind == WallKind::mesh &&
-          dmax + mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > p_.skin_m)
+          mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > margin[f])
         mesh_ok = false;
     if (mesh_ok) return false;
   }
   return true;
+}
+
+// Half skins for the next list. With one skin for all, the fastest particle
+// sets the rebuild interval: in a centrifuged drum a handful of loose
+// spheres crossing the hollow core at metres per second against a bed at
+// rest in the drum's frame would force a rebuild every ~8 steps. So: in the
+// reference frame where the bulk is slowest (the speed q that all but the few
+// fastest particles stay under), the base half skin lasts
+// about T = h_base / q; each particle faster than q gets the half skin that
+// lasts T at its speed, capped at h_base + 2 r_max so a wide particle adds
+// only tens of pairs to the list. Only efficiency depends on this choice:
+// needs_rebuild() checks every particle against its own half skin.
+void Simulation::choose_half_skins() {
+  const std::size_t n = parts_.size();
+  const double base = 0.5 * p_.skin_m;
+  half_skin_m_.assign(n, base);
+  wide_count_ = 0;
+  if (p_.adaptive_skin && n >= 2 && base > 0.0) {
+    // At most max(16, n / 256) wide particles: each adds tens of pairs.
+    const std::size_t fast = std::min(n - 1, std::max<std::size_t>(16, n / 256));
+    const Particles& q = parts_;
+    std::vector<double> speed(n), best, sorted;
+    double best_q = 1e300;
+    for (std::size_t f = 0; f < frame_wall_.size(); ++f) {
+      const int wi = frame_wall_[f];
+      const RigidRotation* mo = wi >= 0 ? &walls_[static_cast<std::size_t>(wi)].motion : nullptr;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+      for (std::size_t i = 0; i < n; ++i) {
+        const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
+        const k::Vec3 v = k::Vec3{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]} - (mo ? mo->velocity_at(p) : k::Vec3{});
+        speed[i] = k::norm(v);
+      }
+      sorted = speed;
+      std::nth_element(sorted.begin(), sorted.end() - 1 - static_cast<long>(fast), sorted.end());
+      const double qf = sorted[n - 1 - fast];
+      if (qf < best_q) { best_q = qf; best = speed; }
+    }
+    const double interval_s = best_q > 0.0 ? base / best_q : 1e300;
+    const double cap = base + 2.0 * rmax_m_;
+    for (std::size_t i = 0; i < best.size(); ++i)  // best is empty only if speeds are NaN
+      if (best[i] > best_q) {
+        half_skin_m_[i] = std::max(base, std::min(cap, best[i] * interval_s));
+        wide_count_ += half_skin_m_[i] > base;
+      }
+  }
+  mesh_skin_m_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) mesh_skin_m_[i] = 2.0 * half_skin_m_[i];
 }
 
 void Simulation::rebuild() {
@@ -214,9 +269,10 @@ void Simulation::rebuild() {
     grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell);
   }
 
-  // 3. New half list, sorted by (i, j).
-  grid_.build_pairs(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), parts_.radius_m.data(), n,
-                    p_.skin_m, pairs_);
+  // 3. New half list, sorted by (i, j), with each particle's half skin.
+  choose_half_skins();
+  grid_.build_pairs(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), parts_.radius_m.data(),
+                    half_skin_m_.data(), n, 0.5 * p_.skin_m, pairs_);
   const std::size_t np = pairs_.size();
   // History and force slots are only read while a pair touches, and a pair
   // that starts touching zeroes its history: no need to clear them here.
@@ -251,7 +307,7 @@ void Simulation::rebuild() {
   // 6. Mesh candidates and the reference positions.
   if (any_mesh_)
     build_mesh_candidates(walls_, parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(),
-                          parts_.radius_m.data(), n, p_.skin_m, mesh_cand_);
+                          parts_.radius_m.data(), mesh_skin_m_.data(), n, mesh_cand_);
   xref_ = parts_.x_m; yref_ = parts_.y_m; zref_ = parts_.z_m;
   for (std::size_t f = 0; f < frame_wall_.size(); ++f)
     if (frame_wall_[f] >= 0) {

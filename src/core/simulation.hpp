@@ -2,8 +2,8 @@
 // The DEM step pipeline. One step of velocity Verlet:
 //   1. half kick + drift of every particle        (parallel over particles)
 //   2. walls placed at the new time
-//   3. neighbour rebuild if any particle moved half the skin (or a mesh wall
-//      and a particle together moved a full skin) since the last build
+//   3. neighbour rebuild if any particle moved its half skin (or a mesh wall
+//      and a particle together moved its full skin) since the last build
 //   4. particle-particle contact forces (parallel over blocks of particles,
 //      each taking its pairs as i): a particle's side of each contact is
 //      summed at once, j's side goes to the pair's own slot; no races
@@ -38,7 +38,11 @@ struct StageTiming {
 struct SimulationParams {
   double step_s = 0;
   double skin_m = 0;
-  int sort_every_builds = 10;
+  int sort_every_builds = 10;  // 0: never re-sort
+  // Fast particles get a wider skin of their own (choose_half_skins), so a
+  // few of them do not force the whole list to be rebuilt every few steps.
+  // Off: every particle has half of skin_m, the classic Verlet list.
+  bool adaptive_skin = true;
   k::Vec3 gravity_mps2;
 };
 
@@ -63,6 +67,8 @@ public:
   const std::vector<Wall>& walls() const { return walls_; }
   std::int64_t neighbour_builds() const { return builds_; }
   std::size_t pair_list_size() const { return pairs_.size(); }
+  // Particles given a half skin above the base at the last build.
+  std::size_t wide_particles() const { return wide_count_; }
   const StageTiming& timing() const { return timing_; }
 
   // Energies (states at the end of the last step, running integrals since
@@ -132,6 +138,7 @@ private:
   void kick_drift();
   bool needs_rebuild() const;
   void rebuild();
+  void choose_half_skins();
   void pair_forces();
   void particle_pass(bool kick);
   void wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads,
@@ -162,6 +169,9 @@ private:
   std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
   MeshCandidates mesh_cand_;
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
+  std::vector<double> half_skin_m_;             // per particle, at the last build (>= skin_m / 2)
+  std::vector<double> mesh_skin_m_;             // 2 half_skin_m_: reach of the mesh candidates beyond the radius
+  std::size_t wide_count_ = 0;
   std::vector<int> frame_wall_;                 // -1: the lab; else the wall whose motion it is
   std::vector<FramePose> frame_build_;
   std::vector<std::vector<k::Vec3>> mesh_build_vertices_;  // per wall (meshes): vertices at the last build

@@ -90,16 +90,19 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
 }
 
 void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, const double* y,
-                           const double* z, const double* radius, std::size_t n, double skin_m,
+                           const double* z, const double* radius, const double* skin_m, std::size_t n,
                            MeshCandidates& out) {
   out.clear();
   out.start.assign(n + 1, 0);
   bool any_mesh = false;
   for (const Wall& w : walls) any_mesh |= (w.kind == WallKind::mesh);
-  if (!any_mesh) return;
-  double rmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, radius[i]);
-  const double reach = rmax + skin_m;
+  if (!any_mesh || n == 0) return;
+  // Triangle boxes are expanded by the base reach (largest radius plus the
+  // smallest skin), which covers most particles; one with a wider skin looks
+  // in every cell its extra reach touches.
+  double rmax = 0.0, skin_min = skin_m[0];
+  for (std::size_t i = 0; i < n; ++i) { rmax = std::max(rmax, radius[i]); skin_min = std::min(skin_min, skin_m[i]); }
+  const double reach = rmax + skin_min;
   // Uniform grid of triangle bounding boxes (expanded by reach) over the
   // particles' bounding box; each particle then tests only its cell's list.
   k::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -122,6 +125,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
     long q = static_cast<long>(std::floor((v - l) / c));
     return std::clamp<long>(q, 0, nmax - 1);
   };
+  auto cell_index = [&](long ix, long iy, long iz) { return static_cast<std::size_t>((ix * ny + iy) * nz + iz); };
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
   std::vector<std::vector<std::uint32_t>> cell_tris(ncell);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> tri_ids;  // (wall, tri)
@@ -141,15 +145,29 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
       for (long ix = cell_of(x0, lo.x, nx); ix <= cell_of(x1, lo.x, nx); ++ix)
         for (long iy = cell_of(y0, lo.y, ny); iy <= cell_of(y1, lo.y, ny); ++iy)
           for (long iz = cell_of(z0, lo.z, nz); iz <= cell_of(z1, lo.z, nz); ++iz)
-            cell_tris[static_cast<std::size_t>((ix * ny + iy) * nz + iz)].push_back(id);
+            cell_tris[cell_index(ix, iy, iz)].push_back(id);
     }
   }
+  std::vector<std::uint32_t> ids;  // a wide particle's triangles, from several cells
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t ci = static_cast<std::size_t>(
-        (cell_of(x[i], lo.x, nx) * ny + cell_of(y[i], lo.y, ny)) * nz + cell_of(z[i], lo.z, nz));
     const k::Vec3 p{x[i], y[i], z[i]};
-    const double r = radius[i] + skin_m;
-    for (std::uint32_t id : cell_tris[ci]) {
+    const double r = radius[i] + skin_m[i];
+    const double extra = r - reach;  // > 0: a wide particle
+    const std::vector<std::uint32_t>* list =
+        &cell_tris[cell_index(cell_of(x[i], lo.x, nx), cell_of(y[i], lo.y, ny), cell_of(z[i], lo.z, nz))];
+    if (extra > 0.0) {
+      ids.clear();
+      for (long ix = cell_of(p.x - extra, lo.x, nx); ix <= cell_of(p.x + extra, lo.x, nx); ++ix)
+        for (long iy = cell_of(p.y - extra, lo.y, ny); iy <= cell_of(p.y + extra, lo.y, ny); ++iy)
+          for (long iz = cell_of(p.z - extra, lo.z, nz); iz <= cell_of(p.z + extra, lo.z, nz); ++iz) {
+            const std::vector<std::uint32_t>& l = cell_tris[cell_index(ix, iy, iz)];
+            ids.insert(ids.end(), l.begin(), l.end());
+          }
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+      list = &ids;
+    }
+    for (std::uint32_t id : *list) {
       const Wall& w = walls[tri_ids[id].first];
       const auto& tri = w.triangles[tri_ids[id].second];
       const k::TriangleGeom tg = k::sphere_triangle(p, r, w.vertices_m[static_cast<std::size_t>(tri[0])],

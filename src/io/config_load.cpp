@@ -178,7 +178,10 @@ struct SceneSchema {
     neighbour.number("skin_m", &NeighbourConfig::skin_m, Need::optional, ge(0),
                      "neighbour-list skin, m; 0: 0.25 particle diameter")
         .integer("sort_every_builds", &NeighbourConfig::sort_every_builds, Need::optional, 1,
-                 "spatial re-sort of the particles every this many list builds");
+                 "spatial re-sort of the particles every this many list builds")
+        .boolean("adaptive_skin", &NeighbourConfig::adaptive_skin,
+                 "give the few fastest particles wider skins of their own, so they do not force the whole list to be "
+                 "rebuilt every few steps (false: one skin for all, as LAMMPS and LIGGGHTS)");
 
     output.integer("series_every_steps", &OutputConfig::series_every_steps, Need::optional, std::int64_t{1},
                    "energies, contacts and wall loads every this many steps")

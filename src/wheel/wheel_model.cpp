@@ -229,6 +229,7 @@ WheelModel build_wheel(const WheelRunConfig& cfg, const RimPose& start) {
   sp.step_s = ts.step_s;
   sp.skin_m = cfg.neighbour.skin_m > 0.0 ? cfg.neighbour.skin_m : 0.25 * 2.0 * r;
   sp.sort_every_builds = cfg.neighbour.sort_every_builds;
+  sp.adaptive_skin = cfg.neighbour.adaptive_skin;
   sp.gravity_mps2 = g;
   out.sim = std::make_unique<Simulation>(std::move(p), std::move(walls), std::move(mats), sp);
   return out;

@@ -11,33 +11,6 @@
 namespace pfw::testing {
 namespace {
 
-// A closed drum of triangles (band and two end fans) about z, radius R, length L.
-Wall mesh_drum(double radius_m, double length_m, int around) {
-  Wall w;
-  w.name = "drum";
-  w.kind = WallKind::mesh;
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < around; ++i) {
-      const double th = 2.0 * M_PI * i / around;
-      w.vertices0_m.push_back({radius_m * std::cos(th), radius_m * std::sin(th), (j - 0.5) * length_m});
-    }
-  w.vertices0_m.push_back({0, 0, -0.5 * length_m});
-  w.vertices0_m.push_back({0, 0, 0.5 * length_m});
-  const int lo = 2 * around, hi = lo + 1;
-  for (int i = 0; i < around; ++i) {
-    const int a = i, b = (i + 1) % around;
-    w.triangles.push_back({a, a + around, b});
-    w.triangles.push_back({b, a + around, b + around});
-    w.triangles.push_back({lo, b, a});
-    w.triangles.push_back({hi, a + around, b + around});
-  }
-  w.vertices_m = w.vertices0_m;
-  w.vertex_velocities_mps.assign(w.vertices_m.size(), {});
-  w.motion.driven = true;
-  w.motion.axis = {0, 0, 1};
-  return w;
-}
-
 struct WallRun {
   EnergyLedger energy;
   std::vector<k::Vec3> positions;

@@ -1,6 +1,7 @@
 #pragma once
 // Small scenes for the core tests, built from the config structs directly
 // (no YAML), so each test states its physics in a few lines.
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -65,6 +66,8 @@ struct SceneSpec {
   k::Vec3 gravity;
   double dt_s = 0.0;        // 0: 0.15 T_R
   double skin_m = 0.003175;
+  int sort_every_builds = 10;
+  bool adaptive_skin = true;
 };
 
 inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
@@ -79,9 +82,39 @@ inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
   for (const auto& q : s.spheres) rmin = std::min(rmin, q.r);
   sp.step_s = s.dt_s > 0 ? s.dt_s : 0.15 * rayleigh_time_s(s.mat, rmin);
   sp.skin_m = s.skin_m;
+  sp.sort_every_builds = s.sort_every_builds;
+  sp.adaptive_skin = s.adaptive_skin;
   sp.gravity_mps2 = s.gravity;
   return std::make_unique<Simulation>(make_particles(s.spheres, s.mat.density_kg_per_m3),
                                       make_walls(cfg, s.meshes, names), MaterialTable(cfg.materials, cfg.contact), sp);
+}
+
+// A closed drum of triangles (band and two end fans) about z, radius R,
+// length L, as a driven wall at rest (the caller sets its pose each step).
+inline Wall mesh_drum(double radius_m, double length_m, int around) {
+  Wall w;
+  w.name = "drum";
+  w.kind = WallKind::mesh;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double th = 2.0 * M_PI * i / around;
+      w.vertices0_m.push_back({radius_m * std::cos(th), radius_m * std::sin(th), (j - 0.5) * length_m});
+    }
+  w.vertices0_m.push_back({0, 0, -0.5 * length_m});
+  w.vertices0_m.push_back({0, 0, 0.5 * length_m});
+  const int lo = 2 * around, hi = lo + 1;
+  for (int i = 0; i < around; ++i) {
+    const int a = i, b = (i + 1) % around;
+    w.triangles.push_back({a, a + around, b});
+    w.triangles.push_back({b, a + around, b + around});
+    w.triangles.push_back({lo, b, a});
+    w.triangles.push_back({hi, a + around, b + around});
+  }
+  w.vertices_m = w.vertices0_m;
+  w.vertex_velocities_mps.assign(w.vertices_m.size(), {});
+  w.motion.driven = true;
+  w.motion.axis = {0, 0, 1};
+  return w;
 }
 
 inline double total_energy(const EnergyLedger& e) {
