@@ -56,6 +56,7 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
   for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
   rolling_ = mats_.any_rolling();
   wall_slots_.assign(parts_.size() * kWallSlots, WallSlot{});
+  wall_slots_used_.assign(parts_.size(), 0);
   last_loads_.assign(walls_.size(), WallLoad{});
   for (Wall& w : walls_) w.place(0.0);
   rebuild();
@@ -255,6 +256,9 @@ void Simulation::rebuild() {
       std::copy_n(wall_slots_.begin() + static_cast<long>(order[k] * kWallSlots), kWallSlots,
                   slots.begin() + static_cast<long>(k * kWallSlots));
     wall_slots_.swap(slots);
+    std::vector<std::uint8_t> used(n);
+    for (std::size_t k = 0; k < n; ++k) used[k] = wall_slots_used_[order[k]];
+    wall_slots_used_.swap(used);
     for (Carried& c : carried) {
       std::uint32_t a = new_of_old[c.i], b = new_of_old[c.j];
       if (a > b) {  // roles swap: the history is i's relative to j, so it flips
@@ -274,8 +278,8 @@ void Simulation::rebuild() {
   grid_.build_pairs(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), parts_.radius_m.data(),
                     half_skin_m_.data(), n, 0.5 * p_.skin_m, pairs_);
   const std::size_t np = pairs_.size();
-  // History and force slots are only read while a pair touches, and a pair
-  // that starts touching zeroes its history: no need to clear them here.
+  // History slots are only read while a pair touches, and a pair that
+  // starts touching zeroes its history: no need to clear them here.
   pair_hist_.resize(np);
   if (rolling_) pair_roll_.resize(np);
   pair_touch_.assign(np, 0);
@@ -301,8 +305,8 @@ void Simulation::rebuild() {
   jslot_.resize(np);
   std::vector<std::uint32_t> fill(jfirst_.begin(), jfirst_.end() - 1);
   for (std::size_t q = 0; q < np; ++q) jslot_[q] = fill[pairs_.j[q]]++;
-  jside_.resize(np);
-  jtouch_.assign(np, 0);
+  jside_.assign(np, PairForce{});
+  // Carried contacts touch: the next pair pass writes their j-sides.
 
   // 6. Mesh candidates and the reference positions.
   if (any_mesh_)
@@ -330,50 +334,62 @@ void Simulation::pair_forces() {
   pair_sum_force_.resize(n);
   pair_sum_torque_.resize(n);
   const double dt = p_.step_s;
+  // Raw pointers: the loop stores into the history and force arrays, and
+  // through the vectors the compiler would reload every base pointer after
+  // each store.
+  const double *__restrict x = q.x_m.data(), *__restrict y = q.y_m.data(), *__restrict z = q.z_m.data();
+  const double *__restrict vx = q.vx_mps.data(), *__restrict vy = q.vy_mps.data(), *__restrict vz = q.vz_mps.data();
+  const double *__restrict wx = q.wx_radps.data(), *__restrict wy = q.wy_radps.data(), *__restrict wz = q.wz_radps.data();
+  const double *__restrict rad = q.radius_m.data(), *__restrict mass = q.mass_kg.data();
+  const int* __restrict species = q.species.data();
+  const std::uint32_t *__restrict first = pairs_.first.data(), *__restrict pj = pairs_.j.data(),
+                                  *__restrict jslot = jslot_.data();
+  std::uint8_t* __restrict touch = pair_touch_.data();
+  k::ContactHistory* __restrict hist = pair_hist_.data();
+  k::RollingHistory* roll = rolling_ ? pair_roll_.data() : nullptr;
+  PairForce* __restrict jside = jside_.data();
+  k::Vec3 *__restrict sum_f = pair_sum_force_.data(), *__restrict sum_t = pair_sum_torque_.data();
 #pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
     for (std::size_t i = b * kPairBlockParticles; i < i1; ++i) {
-      const k::Vec3 pi{q.x_m[i], q.y_m[i], q.z_m[i]};
-      const double ri = q.radius_m[i];
+      const k::Vec3 pi{x[i], y[i], z[i]};
+      const double ri = rad[i];
       k::Vec3 fi{}, ti{};
-      for (std::uint32_t kk = pairs_.first[i]; kk < pairs_.first[i + 1]; ++kk) {
-        const std::uint32_t j = pairs_.j[kk];
-        const double rj = q.radius_m[j];
-        const k::ContactGeom g = k::sphere_sphere(pi, ri, {q.x_m[j], q.y_m[j], q.z_m[j]}, rj);
+      for (std::uint32_t kk = first[i]; kk < first[i + 1]; ++kk) {
+        const std::uint32_t j = pj[kk];
+        const double rj = rad[j];
+        const k::ContactGeom g = k::sphere_sphere(pi, ri, {x[j], y[j], z[j]}, rj);
         if (g.overlap_m <= 0.0) {
-          pair_touch_[kk] = 0;  // a contact that ended forgets its history and force
-          jtouch_[jslot_[kk]] = 0;
+          if (touch[kk]) {  // a contact that ended forgets its history and force
+            touch[kk] = 0;
+            jside[jslot[kk]] = PairForce{};
+          }
           continue;
         }
-        if (!pair_touch_[kk]) {  // a new contact starts from zero history
-          pair_hist_[kk] = k::ContactHistory{};
-          if (rolling_) pair_roll_[kk] = k::RollingHistory{};
-          pair_touch_[kk] = 1;
+        if (!touch[kk]) {  // a new contact starts from zero history
+          hist[kk] = k::ContactHistory{};
+          if (roll) roll[kk] = k::RollingHistory{};
+          touch[kk] = 1;
         }
-        const k::Vec3 wi{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
-        const k::Vec3 wj{q.wx_radps[j], q.wy_radps[j], q.wz_radps[j]};
+        const k::Vec3 w_i{wx[i], wy[i], wz[i]};
+        const k::Vec3 w_j{wx[j], wy[j], wz[j]};
         const double li = ri - 0.5 * g.overlap_m, lj = rj - 0.5 * g.overlap_m;  // lever arms
         // Velocity of i relative to j at the contact point.
-        const k::Vec3 v_rel =
-            k::Vec3{q.vx_mps[i] - q.vx_mps[j], q.vy_mps[i] - q.vy_mps[j], q.vz_mps[i] - q.vz_mps[j]} -
-            k::cross(li * wi + lj * wj, g.normal);
-        const double mi = q.mass_kg[i], mj = q.mass_kg[j];
-        const k::ContactCoeffs c =
-            mats_.coeffs(q.species[i], q.species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
+        const k::Vec3 v_rel = k::Vec3{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]} - k::cross(li * w_i + lj * w_j, g.normal);
+        const double mi = mass[i], mj = mass[j];
+        const k::ContactCoeffs c = mats_.coeffs(species[i], species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
         const k::ContactOut o =
-            k::contact_response(g, v_rel, wi - wj, c, pair_hist_[kk], rolling_ ? &pair_roll_[kk] : nullptr, dt);
+            k::contact_response(g, v_rel, w_i - w_j, c, hist[kk], roll ? &roll[kk] : nullptr, dt);
         const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
         fi += o.force_n;
         ti += -li * nxf + o.rolling_torque_nm;
-        const std::uint32_t e = jslot_[kk];
-        jside_[e] = PairForce{o.force_n, -lj * nxf - o.rolling_torque_nm};
-        jtouch_[e] = 1;
+        jside[jslot[kk]] = PairForce{o.force_n, -lj * nxf - o.rolling_torque_nm};
         s.add(o);
       }
-      pair_sum_force_[i] = fi;
-      pair_sum_torque_[i] = ti;
+      sum_f[i] = fi;
+      sum_t[i] = ti;
     }
     pair_block_sums_[b] = s;
   }
@@ -400,11 +416,11 @@ void Simulation::particle_pass(bool kick) {
       const double m = q.mass_kg[i];
       k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
       // Its contacts as i (summed by the pair pass), then as j in ascending
-      // pair order; only touching pairs are read: most of the list is skin.
+      // pair order (the pairs that do not touch hold zeros: adding them
+      // leaves every bit as it was, and a test would cost more).
       f += pair_sum_force_[i];
       t += pair_sum_torque_[i];
       for (std::uint32_t e = jfirst_[i]; e < jfirst_[i + 1]; ++e) {
-        if (!jtouch_[e]) continue;
         f -= jside_[e].force_on_i_n;
         t += jside_[e].torque_on_j_nm;
       }
@@ -433,9 +449,10 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
   const double m = q.mass_kg[i], r = q.radius_m[i], dt = p_.step_s;
   const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
   WallSlot* slots = wall_slots_.data() + i * kWallSlots;
+  std::uint8_t& used = wall_slots_used_[i];  // a byte per particle: the slots are only read where used
   if (!may_touch_a_wall(walls_, mesh_cand_, i, p, r)) {  // most particles
-    if (slots[0].wall >= 0)  // forget the contacts that ended
-      for (int h = 0; h < kWallSlots; ++h) slots[h] = WallSlot{};
+    for (int h = 0; h < used; ++h) slots[h] = WallSlot{};  // forget the contacts that ended
+    used = 0;
     return;
   }
   const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
@@ -447,7 +464,7 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     const WallHit& hit = hits[h];
     next[h].wall = hit.wall;
     next[h].element = hit.element;
-    for (int o = 0; o < kWallSlots; ++o)
+    for (int o = 0; o < used; ++o)
       if (slots[o].wall == hit.wall && slots[o].element == hit.element) {
         next[h].history = slots[o].history;
         next[h].rolling = slots[o].rolling;
@@ -484,7 +501,8 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
                                       wgt, -1.0 * o.force_n});
     }
   }
-  for (int h = 0; h < kWallSlots; ++h) slots[h] = h < nh ? next[h] : WallSlot{};
+  for (int h = 0; h < std::max<int>(nh, used); ++h) slots[h] = h < nh ? next[h] : WallSlot{};
+  used = static_cast<std::uint8_t>(nh);
 }
 
 void Simulation::reduce() {

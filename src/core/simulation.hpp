@@ -162,11 +162,12 @@ private:
   std::vector<std::uint8_t> pair_touch_;
   std::vector<k::Vec3> pair_sum_force_, pair_sum_torque_;  // per particle: its contacts as i
   // Pairs in which particle p is j, in ascending pair order (CSR over p):
-  // their j-side forces and touching flags, and each pair's slot there.
+  // their j-side forces (zero while a pair does not touch, so the particle
+  // pass sums them all without a test), and each pair's slot there.
   std::vector<std::uint32_t> jfirst_, jslot_;
   std::vector<PairForce> jside_;
-  std::vector<std::uint8_t> jtouch_;
   std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
+  std::vector<std::uint8_t> wall_slots_used_;   // per particle: slots [0, used) hold contacts
   MeshCandidates mesh_cand_;
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
   std::vector<double> half_skin_m_;             // per particle, at the last build (>= skin_m / 2)
