@@ -153,11 +153,25 @@ double Simulation::mesh_displacement_m(std::size_t wall, std::size_t f, const Fr
   return std::sqrt(max2);
 }
 
-bool Simulation::needs_rebuild() const {
-  const std::size_t n = parts_.size();
+bool Simulation::needs_rebuild() {
   const int nf = static_cast<int>(frame_wall_.size());
   FrameMap maps[kMaxFrames];
   for (int f = 0; f < nf; ++f) maps[f] = frame_map(static_cast<std::size_t>(f));
+  // The frame that passed last time (or the one the skins were chosen in)
+  // nearly always passes again: test it alone, and the others only if it fails.
+  bool only[kMaxFrames] = {false, false, false, false};
+  only[frame_hint_] = true;
+  if (frames_pass(maps, only)) return false;
+  bool rest[kMaxFrames];
+  for (int f = 0; f < static_cast<int>(kMaxFrames); ++f) rest[f] = f < nf && f != frame_hint_;
+  return !frames_pass(maps, rest);
+}
+
+// Whether the list is still valid measured in one of the frames in `use`
+// (that frame becomes the hint).
+bool Simulation::frames_pass(const FrameMap* maps, const bool* use) {
+  const std::size_t n = parts_.size();
+  const int nf = static_cast<int>(frame_wall_.size());
   // Per frame: the largest d_i^2 - h_i^2 (> 0: a particle left its skin) and,
   // with meshes, the smallest margin 2 h_i - d_i left for the mesh's motion.
   // Max and min are order-independent: safe across threads.
@@ -168,6 +182,7 @@ bool Simulation::needs_rebuild() const {
   for (std::size_t i = 0; i < n; ++i) {
     const double h = half_skin_m_[i];
     for (int f = 0; f < nf; ++f) {
+      if (!use[f]) continue;
       const k::Vec3 e = maps[f].apply({xref_[i], yref_[i], zref_[i]});
       const double dx = parts_.x_m[i] - e.x, dy = parts_.y_m[i] - e.y, dz = parts_.z_m[i] - e.z;
       const double d2 = dx * dx + dy * dy + dz * dz;
@@ -176,15 +191,18 @@ bool Simulation::needs_rebuild() const {
     }
   }
   for (int f = 0; f < nf; ++f) {
-    if (over[f] > 0.0) continue;
+    if (!use[f] || over[f] > 0.0) continue;
     bool mesh_ok = true;
     for (std::size_t wi = 0; wi < walls_.size() && mesh_ok; ++wi)
       if (walls_[wi].kind == WallKind::mesh &&
           mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > margin[f])
         mesh_ok = false;
-    if (mesh_ok) return false;
+    if (mesh_ok) {
+      frame_hint_ = f;
+      return true;
+    }
   }
-  return true;
+  return false;
 }
 
 // Half skins for the next list. With one skin for all, the fastest particle
@@ -220,7 +238,7 @@ void Simulation::choose_half_skins() {
       sorted = speed;
       std::nth_element(sorted.begin(), sorted.end() - 1 - static_cast<long>(fast), sorted.end());
       const double qf = sorted[n - 1 - fast];
-      if (qf < best_q) { best_q = qf; best = speed; }
+      if (qf < best_q) { best_q = qf; best = speed; frame_hint_ = static_cast<int>(f); }
     }
     const double interval_s = best_q > 0.0 ? base / best_q : 1e300;
     const double cap = base + 2.0 * rmax_m_;

@@ -136,7 +136,8 @@ private:
   };
 
   void kick_drift();
-  bool needs_rebuild() const;
+  bool needs_rebuild();
+  bool frames_pass(const FrameMap* maps, const bool* use);
   void rebuild();
   void choose_half_skins();
   void pair_forces();
@@ -173,6 +174,7 @@ private:
   std::vector<double> half_skin_m_;             // per particle, at the last build (>= skin_m / 2)
   std::vector<double> mesh_skin_m_;             // 2 half_skin_m_: reach of the mesh candidates beyond the radius
   std::size_t wide_count_ = 0;
+  int frame_hint_ = 0;                          // the frame needs_rebuild tries first
   std::vector<int> frame_wall_;                 // -1: the lab; else the wall whose motion it is
   std::vector<FramePose> frame_build_;
   std::vector<std::vector<k::Vec3>> mesh_build_vertices_;  // per wall (meshes): vertices at the last build

@@ -29,14 +29,16 @@ def main():
     for path in sorted(glob.glob(os.path.join(out, "*_r*.*"))):
         base = os.path.basename(path)
         tag, ext = base.rsplit(".", 1)
-        cfg = tag.rsplit("_r", 1)[0]
+        cfg, rep_no = tag.rsplit("_r", 1)
         if ext == "log":  # LAMMPS / LIGGGHTS: "Loop time of T on P procs"
             m = re.search(r"Loop time of ([0-9.eE+-]+) on", open(path).read())
             if m:
-                runs.setdefault(cfg, []).append({"seconds": float(m.group(1)), "rss": peak_rss_mb(os.path.join(out, tag + ".time"))})
+                runs.setdefault(cfg, []).append({"seconds": float(m.group(1)), "rep": rep_no,
+                                                 "rss": peak_rss_mb(os.path.join(out, tag + ".time"))})
         elif ext == "json" and base != "summary.json":
             j = json.load(open(path))
-            runs.setdefault(cfg, []).append({"seconds": j["seconds"], "rss": peak_rss_mb(os.path.join(out, tag + ".time")),
+            runs.setdefault(cfg, []).append({"seconds": j["seconds"], "rep": rep_no,
+                                             "rss": peak_rss_mb(os.path.join(out, tag + ".time")),
                                              "contacts": j["contacts_per_particle"], "builds": j["neighbour_builds"]})
     table = {}
     for cfg, rs in sorted(runs.items()):
@@ -51,7 +53,15 @@ def main():
     ratio("pfwheel_t2", "lammps_np2")
     ratio("pfwheel_t1", "lammps_np1")
     ratio("pfwheel_t2", "liggghts_np2")
-    json.dump({"steps": steps, "particles": N, "table": table, "ratios_of_medians": ratios},
+    # The same ratios within each repeat: the codes of one repeat ran minutes
+    # apart, so these pair runs that saw the same state of a noisy machine.
+    rate = {(cfg, r["rep"]): N * steps / r["seconds"] for cfg, rs in runs.items() for r in rs}
+    reps = sorted({r for (_, r) in rate}, key=int)
+    pairs = [("pfwheel_t2", "lammps_np2"), ("pfwheel_t1", "lammps_np1")]
+    per_repeat = {f"{a} / {b}": {r: rate[(a, r)] / rate[(b, r)] for r in reps if (a, r) in rate and (b, r) in rate}
+                  for a, b in pairs}
+    json.dump({"steps": steps, "particles": N, "table": table, "ratios_of_medians": ratios,
+               "ratios_per_repeat": per_repeat},
               open(os.path.join(out, "summary.json"), "w"), indent=2)
     lines = [f"# Peer benchmark: {N} spheres, {steps} steps, particle-steps/s", "",
              "| code | runs | min | median | max | peak RSS (MB) |", "|---|---|---|---|---|---|"]
@@ -60,6 +70,11 @@ def main():
         lines.append(f"| {cfg} | {t['runs']} | {t['min']:.3g} | **{t['median']:.3g}** | {t['max']:.3g} | {rss} |")
     lines += ["", "| ratio of medians | value |", "|---|---|"]
     lines += [f"| {k} | {v:.2f} |" for k, v in ratios.items()]
+    lines += ["", "| ratio in each repeat | " + " | ".join(reps) + " | median |", "|---|" + "---|" * (len(reps) + 1)]
+    for k, v in per_repeat.items():
+        cells = [f"{v[r]:.2f}" if r in v else "" for r in reps]
+        med = f"{statistics.median(v.values()):.2f}" if v else ""
+        lines.append(f"| {k} | " + " | ".join(cells) + f" | {med} |")
     open(os.path.join(out, "summary.md"), "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 
