@@ -367,7 +367,7 @@ void Simulation::pair_forces() {
   k::RollingHistory* roll = rolling_ ? pair_roll_.data() : nullptr;
   PairForce* __restrict jside = jside_.data();
   k::Vec3 *__restrict sum_f = pair_sum_force_.data(), *__restrict sum_t = pair_sum_torque_.data();
-#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
@@ -423,7 +423,7 @@ void Simulation::particle_pass(bool kick) {
   part_block_mesh_forces_.resize(nb);
   const double dt = p_.step_s;
   const k::Vec3 grav = p_.gravity_mps2;
-#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t b = 0; b < nb; ++b) {
     Sums s;
     WallLoad* loads = part_block_loads_.data() + b * nw;
