@@ -248,8 +248,6 @@ void Simulation::choose_half_skins() {
         wide_count_ += half_skin_m_[i] > base;
       }
   }
-  mesh_skin_m_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) mesh_skin_m_[i] = 2.0 * half_skin_m_[i];
 }
 
 void Simulation::rebuild() {
@@ -329,7 +327,7 @@ void Simulation::rebuild() {
   // 6. Mesh candidates and the reference positions.
   if (any_mesh_)
     build_mesh_candidates(walls_, parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(),
-                          parts_.radius_m.data(), mesh_skin_m_.data(), n, mesh_cand_);
+                          parts_.radius_m.data(), half_skin_m_.data(), n, mesh_cand_);
   xref_ = parts_.x_m; yref_ = parts_.y_m; zref_ = parts_.z_m;
   for (std::size_t f = 0; f < frame_wall_.size(); ++f)
     if (frame_wall_[f] >= 0) {

@@ -178,7 +178,6 @@ private:
   MeshCandidates mesh_cand_;
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
   std::vector<double> half_skin_m_;             // per particle, at the last build (>= skin_m / 2)
-  std::vector<double> mesh_skin_m_;             // 2 half_skin_m_: reach of the mesh candidates beyond the radius
   std::size_t wide_count_ = 0;
   int frame_hint_ = 0;                          // the frame needs_rebuild tries first
   std::vector<int> frame_wall_;                 // -1: the lab; else the wall whose motion it is

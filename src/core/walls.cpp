@@ -90,7 +90,7 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
 }
 
 void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, const double* y,
-                           const double* z, const double* radius, const double* skin_m, std::size_t n,
+                           const double* z, const double* radius, const double* half_skin_m, std::size_t n,
                            MeshCandidates& out) {
   out.clear();
   out.start.assign(n + 1, 0);
@@ -100,9 +100,9 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
   // Triangle boxes are expanded by the base reach (largest radius plus the
   // smallest skin), which covers most particles; one with a wider skin looks
   // in every cell its extra reach touches.
-  double rmax = 0.0, skin_min = skin_m[0];
-  for (std::size_t i = 0; i < n; ++i) { rmax = std::max(rmax, radius[i]); skin_min = std::min(skin_min, skin_m[i]); }
-  const double reach = rmax + skin_min;
+  double rmax = 0.0, h_min = half_skin_m[0];
+  for (std::size_t i = 0; i < n; ++i) { rmax = std::max(rmax, radius[i]); h_min = std::min(h_min, half_skin_m[i]); }
+  const double reach = rmax + 2.0 * h_min;
   // Uniform grid of triangle bounding boxes (expanded by reach) over the
   // particles' bounding box; each particle then tests only its cell's list.
   k::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -151,7 +151,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
   std::vector<std::uint32_t> ids;  // a wide particle's triangles, from several cells
   for (std::size_t i = 0; i < n; ++i) {
     const k::Vec3 p{x[i], y[i], z[i]};
-    const double r = radius[i] + skin_m[i];
+    const double r = radius[i] + 2.0 * half_skin_m[i];
     const double extra = r - reach;  // > 0: a wide particle
     const std::vector<std::uint32_t>* list =
         &cell_tris[cell_index(cell_of(x[i], lo.x, nx), cell_of(y[i], lo.y, ny), cell_of(z[i], lo.z, nz))];

@@ -71,10 +71,10 @@ struct MeshCandidates {
   void clear() { start.clear(); wall_and_tri_wall.clear(); wall_and_tri_tri.clear(); }
 };
 
-// Finds the mesh triangles within radius[i] + skin_m[i] of each particle
-// centre (lab frame, at the walls' current pose).
+// Finds the mesh triangles within radius[i] + 2 half_skin_m[i] of each
+// particle centre (lab frame, at the walls' current pose).
 void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, const double* y,
-                           const double* z, const double* radius, const double* skin_m, std::size_t n,
+                           const double* z, const double* radius, const double* half_skin_m, std::size_t n,
                            MeshCandidates& out);
 
 // Whether particle i (centre p, radius r) may touch any wall now: the exact
