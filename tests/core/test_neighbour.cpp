@@ -67,7 +67,7 @@ struct SkinRun {
 };
 
 // A centrifuged charge riding with its drum (radius 0.2 m, 131 rpm, Fr 3.8):
-// about 2,700 spheres on a loose lattice in the outer annulus, started in
+// 2,786 spheres on a loose lattice in the outer annulus, started in
 // solid-body rotation, and eight of them thrown towards the axis at 3 m/s:
 // the case the adaptive skin is for.
 SkinRun analytic_drum(bool adaptive, int threads) {
