@@ -73,6 +73,9 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
     const long cell = static_cast<long>(cell_of_[i]);
     cz = cell % dims_[2]; cy = (cell / dims_[2]) % dims_[1]; cx = cell / (dims_[2] * dims_[1]);
   };
+  auto cell_at = [this](long ix, long iy, long iz) {
+    return static_cast<std::size_t>((ix * dims_[1] + iy) * dims_[2] + iz);
+  };
   static constexpr int kHalf[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
                                        {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
                                        {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
@@ -101,7 +104,7 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
       for (const auto& o : kHalf) {
         const long ix = cx + o[0], iy = cy + o[1], iz = cz + o[2];
         if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) continue;
-        const std::size_t c = static_cast<std::size_t>((ix * dims_[1] + iy) * dims_[2] + iz);
+        const std::size_t c = cell_at(ix, iy, iz);
         for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) test(cell_items_[k]);
       }
     }
@@ -116,7 +119,7 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
     for (long ix = std::max(0L, cx - m); ix <= std::min(dims_[0] - 1, cx + m); ++ix)
       for (long iy = std::max(0L, cy - m); iy <= std::min(dims_[1] - 1, cy + m); ++iy)
         for (long iz = std::max(0L, cz - m); iz <= std::min(dims_[2] - 1, cz + m); ++iz) {
-          const std::size_t c = static_cast<std::size_t>((ix * dims_[1] + iy) * dims_[2] + iz);
+          const std::size_t c = cell_at(ix, iy, iz);
           for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             const std::uint32_t j = cell_items_[k];
             if (j == w || (wide[j] && j < w)) continue;

@@ -12,9 +12,9 @@
 //   6. energy and wall-load sums reduced in fixed blocks, in block order
 // Every reduction and every list has an order fixed by the data, never by
 // the threads, so a run is bitwise identical at any thread count.
-// Every loop over particles or particle blocks is statically scheduled, so
-// a thread works on the same stretch of particles in every stage of every
-// step and their data stays in its core's cache: with dynamic scheduling
+// Every loop of the step (all but the neighbour rebuild) is statically
+// scheduled, so a thread works on the same stretch of particles in every
+// stage of every step and their data stays in its core's cache: with dynamic scheduling
 // the data moved between the cores each step, and at times on the 2-vCPU
 // project machine (most likely when its vCPUs sat on different L3 caches)
 // 2 threads ran only 1.4x one thread; static, 1.9x (docs/benchmarks.md).
