@@ -7,13 +7,15 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "pfw/kernels/integrator.hpp"
 
 namespace pfw {
 
 namespace {
 constexpr std::size_t kPairBlockParticles = 256;  // fixed block sizes: reductions in
-constexpr std::size_t kParticleBlock = 1024;  // block order are thread-count independent
+constexpr std::size_t kParticleBlock = 256;   // block order are thread-count independent
 constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
 
 std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
@@ -365,8 +367,12 @@ void Simulation::pair_forces() {
   k::RollingHistory* roll = rolling_ ? pair_roll_.data() : nullptr;
   PairForce* __restrict jside = jside_.data();
   k::Vec3 *__restrict sum_f = pair_sum_force_.data(), *__restrict sum_t = pair_sum_torque_.data();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t b = 0; b < nb; ++b) {
+  pair_balance_.prepare(nb, omp_get_max_threads());
+#pragma omp parallel if (n >= kParallelMin)
+  {
+  const int th = omp_get_thread_num(), nth = omp_get_num_threads();
+  const double start_s = omp_get_wtime();
+  for (std::size_t b = pair_balance_.first(th, nth); b < pair_balance_.last(th, nth); ++b) {
     Sums s;
     const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
     for (std::size_t i = b * kPairBlockParticles; i < i1; ++i) {
@@ -409,6 +415,9 @@ void Simulation::pair_forces() {
     }
     pair_block_sums_[b] = s;
   }
+  pair_balance_.record(th, nth, omp_get_wtime() - start_s);
+  }
+  pair_balance_.rebalance();
 }
 
 void Simulation::particle_pass(bool kick) {
@@ -421,8 +430,12 @@ void Simulation::particle_pass(bool kick) {
   part_block_mesh_forces_.resize(nb);
   const double dt = p_.step_s;
   const k::Vec3 grav = p_.gravity_mps2;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t b = 0; b < nb; ++b) {
+  part_balance_.prepare(nb, omp_get_max_threads());
+#pragma omp parallel if (n >= kParallelMin)
+  {
+  const int th = omp_get_thread_num(), nth = omp_get_num_threads();
+  const double start_s = omp_get_wtime();
+  for (std::size_t b = part_balance_.first(th, nth); b < part_balance_.last(th, nth); ++b) {
     Sums s;
     WallLoad* loads = part_block_loads_.data() + b * nw;
     std::vector<MeshForce>& mesh_forces = part_block_mesh_forces_[b];
@@ -455,6 +468,9 @@ void Simulation::particle_pass(bool kick) {
     }
     part_block_sums_[b] = s;
   }
+  part_balance_.record(th, nth, omp_get_wtime() - start_s);
+  }
+  part_balance_.rebalance();
 }
 
 // Contacts of particle i with the walls: adds their force and torque to f

@@ -12,16 +12,19 @@
 //   6. energy and wall-load sums reduced in fixed blocks, in block order
 // Every reduction and every list has an order fixed by the data, never by
 // the threads, so a run is bitwise identical at any thread count.
-// Every loop of the step (all but the neighbour rebuild) is statically
-// scheduled, so a thread works on the same stretch of particles in every
-// stage of every step and their data stays in its core's cache: with dynamic scheduling
-// the data moved between the cores each step, and at times on the 2-vCPU
-// project machine (most likely when its vCPUs sat on different L3 caches)
-// 2 threads ran only 1.4x one thread; static, 1.9x (docs/benchmarks.md).
+// Every loop of the step (all but the neighbour rebuild) gives each thread
+// one contiguous stretch of particles that changes little from step to step,
+// so their data stays in its core's cache: with dynamic scheduling the data
+// moved between the cores each step, and at times on the 2-vCPU project
+// machine (most likely when its vCPUs sat on different L3 caches) 2 threads
+// ran only 1.4x one thread; static, 1.9x (docs/benchmarks.md). In the two
+// force passes the stretches are sized by the threads' measured times
+// (block_balancer.hpp), as the work per particle varies across the bed.
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "core/block_balancer.hpp"
 #include "core/diagnostics.hpp"
 #include "core/materials.hpp"
 #include "core/neighbour_grid.hpp"
@@ -176,6 +179,7 @@ private:
   std::vector<WallSlot> wall_slots_;            // kWallSlots per particle
   std::vector<std::uint8_t> wall_slots_used_;   // per particle: slots [0, used) hold contacts
   MeshCandidates mesh_cand_;
+  BlockBalancer pair_balance_, part_balance_;  // thread runs of the two parallel passes
   std::vector<double> xref_, yref_, zref_;      // positions at the last build
   std::vector<double> half_skin_m_;             // per particle, at the last build (>= skin_m / 2)
   std::size_t wide_count_ = 0;
