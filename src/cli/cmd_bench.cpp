@@ -47,6 +47,7 @@ int bench_command(const BenchArgs& a) {
       {"steps", a.steps},
       {"settle_steps", a.settle_steps},
       {"threads", threads},
+      {"contact_law_isa", sim.contact_law_isa()},  // avx2, baseline (SSE2 on x86-64) or scalar
       {"seconds", seconds},
       {"particle_steps_per_s", seconds > 0 ? n * static_cast<double>(a.steps) / seconds : 0.0},
       // Each contact counted for both of its particles, as LAMMPS' contact/atom.
@@ -66,10 +67,10 @@ int bench_command(const BenchArgs& a) {
   if (a.json) {
     std::cout << j.dump() << "\n";
   } else {
-    std::printf("  %lld steps in %.3f s: %.3g particle-steps/s, %.2f contacts/particle, %lld rebuilds, peak RSS %.1f MB\n",
+    std::printf("  %lld steps in %.3f s: %.3g particle-steps/s, %.2f contacts/particle, %lld rebuilds, peak RSS %.1f MB, contact law %s\n",
                 static_cast<long long>(a.steps), seconds, j["particle_steps_per_s"].get<double>(),
                 j["contacts_per_particle"].get<double>(), static_cast<long long>(sim.neighbour_builds() - builds0),
-                peak_rss_mb());
+                peak_rss_mb(), sim.contact_law_isa());
     std::printf("  time split: %s\n", j["stage_seconds"].dump().c_str());
   }
   return 0;

@@ -1,9 +1,16 @@
 add_library(pfw_core STATIC
   materials.cpp
   neighbour_grid.cpp
+  pair_forces.cpp
   particles.cpp
   scene.cpp
   simulation.cpp
   time_step.cpp
   walls.cpp)
 target_link_libraries(pfw_core PUBLIC pfw_common pfw_kernels OpenMP::OpenMP_CXX)
+# The pair pass's contact-law loop is written to be vectorised
+# (pair_forces.cpp). errno and trapping math would forbid that: the loop
+# computes sqrt for every lane, and selects where the kernels branch. Neither
+# flag changes the value of any operation the code keeps.
+set_source_files_properties(pair_forces.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math;-ftree-loop-vectorize")

@@ -14,9 +14,9 @@
 namespace pfw {
 
 namespace {
-constexpr std::size_t kPairBlockParticles = 256;  // fixed block sizes: reductions in
-constexpr std::size_t kParticleBlock = 256;   // block order are thread-count independent
+constexpr std::size_t kParticleBlock = 256;  // fixed block size: reductions in block order are thread-count independent
 constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
+constexpr std::size_t kWallPrefetchAhead = 8;  // particles
 
 std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
 
@@ -341,85 +341,6 @@ void Simulation::rebuild() {
   ++builds_;
 }
 
-void Simulation::pair_forces() {
-  const Particles& q = parts_;
-  const std::size_t n = q.size();
-  // Blocks of whole particles: all pairs of a particle as i fall in one
-  // block, so its side of each contact is summed here, in pair order, and
-  // only j's side is left in the pair's slot for the particle pass.
-  const std::size_t nb = blocks(n, kPairBlockParticles);
-  pair_block_sums_.assign(nb, Sums{});
-  pair_sum_force_.resize(n);
-  pair_sum_torque_.resize(n);
-  const double dt = p_.step_s;
-  // Raw pointers: the loop stores into the history and force arrays, and
-  // through the vectors the compiler would reload every base pointer after
-  // each store.
-  const double *__restrict x = q.x_m.data(), *__restrict y = q.y_m.data(), *__restrict z = q.z_m.data();
-  const double *__restrict vx = q.vx_mps.data(), *__restrict vy = q.vy_mps.data(), *__restrict vz = q.vz_mps.data();
-  const double *__restrict wx = q.wx_radps.data(), *__restrict wy = q.wy_radps.data(), *__restrict wz = q.wz_radps.data();
-  const double *__restrict rad = q.radius_m.data(), *__restrict mass = q.mass_kg.data();
-  const int* __restrict species = q.species.data();
-  const std::uint32_t *__restrict first = pairs_.first.data(), *__restrict pj = pairs_.j.data(),
-                                  *__restrict jslot = jslot_.data();
-  std::uint8_t* __restrict touch = pair_touch_.data();
-  k::ContactHistory* __restrict hist = pair_hist_.data();
-  k::RollingHistory* roll = rolling_ ? pair_roll_.data() : nullptr;
-  PairForce* __restrict jside = jside_.data();
-  k::Vec3 *__restrict sum_f = pair_sum_force_.data(), *__restrict sum_t = pair_sum_torque_.data();
-  pair_balance_.prepare(nb, omp_get_max_threads());
-#pragma omp parallel if (n >= kParallelMin)
-  {
-  const int th = omp_get_thread_num(), nth = omp_get_num_threads();
-  const double start_s = omp_get_wtime();
-  for (std::size_t b = pair_balance_.first(th, nth); b < pair_balance_.last(th, nth); ++b) {
-    Sums s;
-    const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
-    for (std::size_t i = b * kPairBlockParticles; i < i1; ++i) {
-      const k::Vec3 pi{x[i], y[i], z[i]};
-      const double ri = rad[i];
-      k::Vec3 fi{}, ti{};
-      for (std::uint32_t kk = first[i]; kk < first[i + 1]; ++kk) {
-        const std::uint32_t j = pj[kk];
-        const double rj = rad[j];
-        const k::ContactGeom g = k::sphere_sphere(pi, ri, {x[j], y[j], z[j]}, rj);
-        if (g.overlap_m <= 0.0) {
-          if (touch[kk]) {  // a contact that ended forgets its history and force
-            touch[kk] = 0;
-            jside[jslot[kk]] = PairForce{};
-          }
-          continue;
-        }
-        if (!touch[kk]) {  // a new contact starts from zero history
-          hist[kk] = k::ContactHistory{};
-          if (roll) roll[kk] = k::RollingHistory{};
-          touch[kk] = 1;
-        }
-        const k::Vec3 w_i{wx[i], wy[i], wz[i]};
-        const k::Vec3 w_j{wx[j], wy[j], wz[j]};
-        const double li = ri - 0.5 * g.overlap_m, lj = rj - 0.5 * g.overlap_m;  // lever arms
-        // Velocity of i relative to j at the contact point.
-        const k::Vec3 v_rel = k::Vec3{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]} - k::cross(li * w_i + lj * w_j, g.normal);
-        const double mi = mass[i], mj = mass[j];
-        const k::ContactCoeffs c = mats_.coeffs(species[i], species[j], ri * rj / (ri + rj), mi * mj / (mi + mj));
-        const k::ContactOut o =
-            k::contact_response(g, v_rel, w_i - w_j, c, hist[kk], roll ? &roll[kk] : nullptr, dt);
-        const k::Vec3 nxf = k::cross(g.normal, o.force_tangential_n);
-        fi += o.force_n;
-        ti += -li * nxf + o.rolling_torque_nm;
-        jside[jslot[kk]] = PairForce{o.force_n, -lj * nxf - o.rolling_torque_nm};
-        s.add(o);
-      }
-      sum_f[i] = fi;
-      sum_t[i] = ti;
-    }
-    pair_block_sums_[b] = s;
-  }
-  pair_balance_.record(th, nth, omp_get_wtime() - start_s);
-  }
-  pair_balance_.rebalance();
-}
-
 void Simulation::particle_pass(bool kick) {
   Particles& q = parts_;
   const std::size_t n = q.size();
@@ -442,6 +363,13 @@ void Simulation::particle_pass(bool kick) {
     mesh_forces.clear();
     const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
     for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
+      // The wall history of the few particles at a wall is scattered through
+      // a large array: ask for it a few particles ahead.
+      if (i + kWallPrefetchAhead < n && wall_slots_used_[i + kWallPrefetchAhead]) {
+        const char* ahead = reinterpret_cast<const char*>(wall_slots_.data() + (i + kWallPrefetchAhead) * kWallSlots);
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + 64);
+      }
       const double m = q.mass_kg[i];
       k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
       // Its contacts as i (summed by the pair pass), then as j in ascending

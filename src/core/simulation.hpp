@@ -44,6 +44,13 @@ struct StageTiming {
   double particle_pass_s = 0;  // wall contacts, force gather, second half kick, sums
 };
 
+// How the pair pass runs its contact-law loop (pair_forces.cpp): with the
+// widest vectors the CPU has (AVX2 on x86 CPUs with it, else the build's
+// baseline, SSE2 on x86-64), the baseline, or one contact at a time. All
+// give the same bits (PairPass.* tests); the choice is for those tests and
+// for timing.
+enum class ContactLawVectors { widest, baseline, scalar };
+
 struct SimulationParams {
   double step_s = 0;
   double skin_m = 0;
@@ -52,6 +59,7 @@ struct SimulationParams {
   // few of them do not force the whole list to be rebuilt every few steps.
   // Off: every particle has half of skin_m, the classic Verlet list.
   bool adaptive_skin = true;
+  ContactLawVectors contact_law_vectors = ContactLawVectors::widest;
   k::Vec3 gravity_mps2;
 };
 
@@ -75,6 +83,8 @@ public:
   Particles& mutable_particles() { return parts_; }  // for tests that set states
   const std::vector<Wall>& walls() const { return walls_; }
   std::int64_t neighbour_builds() const { return builds_; }
+  // The contact-law loop this run uses: "avx2", "baseline" or "scalar".
+  const char* contact_law_isa() const;
   std::size_t pair_list_size() const { return pairs_.size(); }
   // Particles given a half skin above the base at the last build.
   std::size_t wide_particles() const { return wide_count_; }

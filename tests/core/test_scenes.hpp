@@ -2,6 +2,7 @@
 // Small scenes for the core tests, built from the config structs directly
 // (no YAML), so each test states its physics in a few lines.
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -68,6 +69,7 @@ struct SceneSpec {
   double skin_m = 0.003175;
   int sort_every_builds = 10;
   bool adaptive_skin = true;
+  ContactLawVectors vectors = ContactLawVectors::widest;
 };
 
 inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
@@ -84,6 +86,7 @@ inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
   sp.skin_m = s.skin_m;
   sp.sort_every_builds = s.sort_every_builds;
   sp.adaptive_skin = s.adaptive_skin;
+  sp.contact_law_vectors = s.vectors;
   sp.gravity_mps2 = s.gravity;
   return std::make_unique<Simulation>(make_particles(s.spheres, s.mat.density_kg_per_m3),
                                       make_walls(cfg, s.meshes, names), MaterialTable(cfg.materials, cfg.contact), sp);
@@ -127,6 +130,58 @@ inline std::size_t slot_of(const Particles& p, std::int64_t id) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.id[i] == id) return i;
   return p.size();
+}
+
+// A centrifuged charge riding with its drum (radius 0.2 m, 131 rpm, Fr 3.8):
+// 2,786 spheres on a loose lattice in the outer annulus, started in
+// solid-body rotation, and eight of them thrown towards the axis at 3 m/s.
+// Above the size at which the loops go parallel.
+inline SceneSpec spun_drum() {
+  const double big_r = 0.2, half_len = 0.05, r = 0.00635, pitch = 0.0128;
+  const double omega = 131.0 * 2.0 * M_PI / 60.0;
+  SceneSpec s;
+  s.mat = material(0.6, 0.4);
+  s.gravity = {0, -9.81, 0};
+  for (double x = -big_r; x < big_r; x += pitch)
+    for (double y = -big_r; y < big_r; y += pitch)
+      for (double z = -half_len + r + 1e-4; z < half_len - r; z += pitch) {
+        const double rr = std::hypot(x, y);
+        if (rr < 0.13 || rr > big_r - r - 1e-4) continue;
+        s.spheres.push_back({{x, y, z}, {-omega * y, omega * x, 0}, {0, 0, omega}});
+      }
+  for (std::size_t i = 0; i < 8; ++i) {
+    SphereInit& q = s.spheres[i * 330];
+    const double rr = std::hypot(q.x.x, q.x.y);
+    q.v = q.v - (3.0 / rr) * k::Vec3{q.x.x, q.x.y, 0};
+  }
+  WallConfig cyl;
+  cyl.name = "drum"; cyl.kind = WallKind::cylinder;
+  cyl.axis = {0, 0, 1}; cyl.radius_m = big_r; cyl.length_m = 2 * half_len; cyl.motion.rpm = 131;
+  s.walls.push_back(cyl);
+  for (double side : {-1.0, 1.0}) {
+    WallConfig end;
+    end.name = side < 0 ? "lo" : "hi";
+    end.kind = WallKind::disc;
+    end.point_m = {0, 0, half_len * side};
+    end.normal = {0, 0, -side};
+    end.disc_radius_m = big_r;
+    end.motion.rpm = 131;
+    s.walls.push_back(end);
+  }
+  s.dt_s = 5e-5;
+  return s;
+}
+
+// Positions, velocities and spins in storage order, for bitwise comparisons.
+inline std::vector<double> state_bits(const Particles& p) {
+  std::vector<double> s;
+  for (const auto* a : {&p.x_m, &p.y_m, &p.z_m, &p.vx_mps, &p.vy_mps, &p.vz_mps, &p.wx_radps, &p.wy_radps, &p.wz_radps})
+    s.insert(s.end(), a->begin(), a->end());
+  return s;
+}
+
+inline bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 }  // namespace pfw::testing
