@@ -1,4 +1,4 @@
-// pfwheel bench CONFIG.yaml [--steps N] [--settle-steps M] [--threads N] [--set ...] [--json]
+// pfwheel bench CONFIG.yaml [--steps N] [--settle-steps M] [--threads N] [--contact-law W] [--set ...] [--json]
 // Settles the scene, then times N steps of the step pipeline alone (no
 // output). Speed comparisons with the peer codes live in tests/perf/, run
 // side by side on one machine, never in unit tests.
@@ -22,6 +22,7 @@ struct BenchArgs {
   std::int64_t steps = 10000;
   std::int64_t settle_steps = 2000;
   int threads = 0;
+  std::string contact_law = "widest";
   bool json = false;
 };
 
@@ -29,6 +30,9 @@ int bench_command(const BenchArgs& a) {
   LoadedScene ls = load_scene(a.config, a.overrides);
   const int threads = set_threads(a.threads);
   Simulation& sim = *ls.scene.sim;
+  sim.set_contact_law_vectors(a.contact_law == "scalar"     ? ContactLawVectors::scalar
+                              : a.contact_law == "baseline" ? ContactLawVectors::baseline
+                                                            : ContactLawVectors::widest);
   const double n = static_cast<double>(sim.particles().size());
   if (!a.json)
     std::printf("bench %s: %.0f particles, %d threads, %s\n  settling %lld steps...\n", a.config.c_str(), n, threads,
@@ -87,6 +91,10 @@ void register_bench(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--contact-law", args->contact_law,
+                  "Vectors of the contact-law loop: widest (default: AVX2 where the CPU has it), baseline "
+                  "(SSE2 on x86-64) or scalar; the same results, for timing")
+      ->check(CLI::IsMember({"widest", "baseline", "scalar"}));
   sub->add_option("--set", args->overrides, "Override a config value: key.path=value (repeatable)");
   sub->add_flag("--json", args->json, "Print one JSON object");
   sub->callback([args, &exit_code] { exit_code = bench_command(*args); });

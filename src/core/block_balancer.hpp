@@ -9,14 +9,35 @@
 // particles in its cache from step to step, and the runs are resized after
 // every few passes so that each would have taken the same time: the blocks' cost is
 // taken as uniform within each thread's run at its measured time.
+#include <omp.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
 namespace pfw {
 
+// Blocks of `size` particles that n particles fill.
+inline std::size_t block_count(std::size_t n, std::size_t size) { return (n + size - 1) / size; }
+
 class BlockBalancer {
 public:
+  // Calls per_block(b) for each of nb blocks, on the team's threads when
+  // `parallel`, each thread on its run, and resizes the runs by their times.
+  template <class PerBlock>
+  void run(std::size_t nb, bool parallel, PerBlock&& per_block) {
+    prepare(nb, omp_get_max_threads());
+#pragma omp parallel if (parallel)
+    {
+      const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+      const double start_s = omp_get_wtime();
+      for (std::size_t b = first(t, nth); b < last(t, nth); ++b) per_block(b);
+      record(t, nth, omp_get_wtime() - start_s);
+    }
+    rebalance();
+  }
+
+  // The steps of run(), public for the tests.
   // Before the parallel region: the pass has nb blocks and up to nth threads.
   // A new shape starts from equal runs.
   void prepare(std::size_t nb, int nth) {

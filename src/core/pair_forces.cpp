@@ -14,15 +14,14 @@
 // The values are those of one contact at a time, bit for bit (the same
 // operations on the same operands, no contraction: -ffp-contract=off), so
 // runs are identical at any vector width and thread count (PairPass.*).
-// Measured on the peers' spun drum, 1,500 steps at 1 thread: the pair pass
-// took 4.4 s as one loop with the test inside, 4.1 s in batches with SSE2,
-// 3.45 s with AVX2 (docs/benchmarks.md). The rolling law (EPSD) has
+// Measured on the peers' spun drum, 1,500 steps at 1 thread (`pfwheel bench
+// --contact-law`): the pair pass took 4.34 s as one loop with the test
+// inside; in batches 3.8 s one contact at a time, 3.2 s with SSE2, 2.55 s
+// with AVX2 (docs/benchmarks.md). The rolling law (EPSD) has
 // conditional stores the compiler does not vectorise: with rolling
 // resistance on, the loop runs one contact at a time, at the same bits.
 #include <algorithm>
 #include <cstdint>
-
-#include <omp.h>
 
 #include "core/simulation.hpp"
 #include "pfw/kernels/contact_law.hpp"
@@ -151,7 +150,7 @@ void Simulation::pair_forces() {
   // Blocks of whole particles: all pairs of a particle as i fall in one
   // block, so its side of each contact is summed here, in pair order, and
   // only j's side is left in the pair's slot for the particle pass.
-  const std::size_t nb = (n + kPairBlockParticles - 1) / kPairBlockParticles;
+  const std::size_t nb = block_count(n, kPairBlockParticles);
   pair_block_sums_.assign(nb, Sums{});
   pair_sum_force_.resize(n);
   pair_sum_torque_.resize(n);
@@ -172,70 +171,64 @@ void Simulation::pair_forces() {
   k::Vec3 *__restrict sum_f = pair_sum_force_.data(), *__restrict sum_t = pair_sum_torque_.data();
   const MaterialTable& mats = mats_;
   const LawFn law = roll ? law_for<true>(p_.contact_law_vectors) : law_for<false>(p_.contact_law_vectors);
-  pair_balance_.prepare(nb, omp_get_max_threads());
-#pragma omp parallel if (n >= kParallelMinParticles)
-  {
-    const int th = omp_get_thread_num(), nth = omp_get_num_threads();
-    const double start_s = omp_get_wtime();
+  pair_balance_.run(nb, n >= kParallelMinParticles, [&](std::size_t b) {
     Batch bt;
-    for (std::size_t b = pair_balance_.first(th, nth); b < pair_balance_.last(th, nth); ++b) {
-      Sums s;
-      // Passes 2 and 3 on the batch collected so far.
-      const auto flush = [&]() {
-        law(pa, mats, dt, bt);
-        for (std::uint32_t t = 0; t < bt.n; ++t) {
-          const std::uint32_t kk = bt.pair[t], i = bt.i[t];
-          const k::Vec3 f{bt.fx[t], bt.fy[t], bt.fz[t]}, nxf{bt.nfx[t], bt.nfy[t], bt.nfz[t]};
-          const k::Vec3 rolling{bt.tx[t], bt.ty[t], bt.tz[t]};
-          sum_f[i] += f;
-          sum_t[i] += -bt.li[t] * nxf + rolling;
-          jside[jslot[kk]] = PairForce{f, -bt.lj[t] * nxf - rolling};
-          hist[kk] = bt.hist[t];
-          if (roll) roll[kk] = bt.roll[t];
-          k::ContactOut o;
-          o.elastic_normal_j = bt.el_n[t]; o.elastic_tangential_j = bt.el_t[t]; o.elastic_rolling_j = bt.el_r[t];
-          o.dissipated_normal_j = bt.di_n[t]; o.dissipated_tangential_damping_j = bt.di_t[t];
-          o.dissipated_friction_j = bt.di_f[t]; o.dissipated_rolling_j = bt.di_r[t];
-          o.stiffness_work_j = bt.w_st[t];
-          s.add(o);
-        }
-        bt.n = 0;
-      };
-      const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
-      for (std::size_t i = b * kPairBlockParticles; i < i1; ++i) {  // pass 1
-        sum_f[i] = k::Vec3{};
-        sum_t[i] = k::Vec3{};
-        const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-        for (std::uint32_t kk = first[i]; kk < first[i + 1]; ++kk) {
-          const std::uint32_t j = pj[kk];
-          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], rs = ri + rad[j];
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          const bool now = d2 < rs * rs && d2 != 0.0;  // as k::sphere_sphere decides
-          if (now != static_cast<bool>(touch[kk])) {    // a contact starts or ends
-            touch[kk] = now;
-            if (now) {  // a new contact starts from zero history
-              hist[kk] = k::ContactHistory{};
-              if (roll) roll[kk] = k::RollingHistory{};
-            } else {    // one that ended forgets its force
-              jside[jslot[kk]] = PairForce{};
-            }
-          }
-          // Written always, kept only if touching: no branch to mispredict.
-          bt.pair[bt.n] = kk;
-          bt.i[bt.n] = static_cast<std::uint32_t>(i);
-          bt.j[bt.n] = j;
-          bt.hist[bt.n] = hist[kk];
-          if (roll) bt.roll[bt.n] = roll[kk];
-          bt.n += now;
-          if (bt.n == kBatch) flush();
-        }
+    Sums s;
+    // Passes 2 and 3 on the batch collected so far.
+    const auto flush = [&]() {
+      law(pa, mats, dt, bt);
+      for (std::uint32_t t = 0; t < bt.n; ++t) {
+        const std::uint32_t kk = bt.pair[t], i = bt.i[t];
+        const k::Vec3 f{bt.fx[t], bt.fy[t], bt.fz[t]}, nxf{bt.nfx[t], bt.nfy[t], bt.nfz[t]};
+        const k::Vec3 rolling{bt.tx[t], bt.ty[t], bt.tz[t]};
+        sum_f[i] += f;
+        sum_t[i] += -bt.li[t] * nxf + rolling;
+        jside[jslot[kk]] = PairForce{f, -bt.lj[t] * nxf - rolling};
+        hist[kk] = bt.hist[t];
+        if (roll) roll[kk] = bt.roll[t];
+        k::ContactOut o;
+        o.elastic_normal_j = bt.el_n[t]; o.elastic_tangential_j = bt.el_t[t]; o.elastic_rolling_j = bt.el_r[t];
+        o.dissipated_normal_j = bt.di_n[t]; o.dissipated_tangential_damping_j = bt.di_t[t];
+        o.dissipated_friction_j = bt.di_f[t]; o.dissipated_rolling_j = bt.di_r[t];
+        o.stiffness_work_j = bt.w_st[t];
+        s.add(o);
       }
-      flush();
-      pair_block_sums_[b] = s;
+      bt.n = 0;
+    };
+    const std::size_t i1 = std::min(n, (b + 1) * kPairBlockParticles);
+    for (std::size_t i = b * kPairBlockParticles; i < i1; ++i) {  // pass 1
+      sum_f[i] = k::Vec3{};
+      sum_t[i] = k::Vec3{};
+      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+      for (std::uint32_t kk = first[i]; kk < first[i + 1]; ++kk) {
+        const std::uint32_t j = pj[kk];
+        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], rs = ri + rad[j];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        // k::sphere_sphere's test (where rounding leaves a zero overlap,
+        // the pair counts as touching with zero force)
+        const bool now = d2 < rs * rs && d2 != 0.0;
+        if (now != static_cast<bool>(touch[kk])) {    // a contact starts or ends
+          touch[kk] = now;
+          if (now) {  // a new contact starts from zero history
+            hist[kk] = k::ContactHistory{};
+            if (roll) roll[kk] = k::RollingHistory{};
+          } else {    // one that ended forgets its force
+            jside[jslot[kk]] = PairForce{};
+          }
+        }
+        // Written always, kept only if touching: no branch to mispredict.
+        bt.pair[bt.n] = kk;
+        bt.i[bt.n] = static_cast<std::uint32_t>(i);
+        bt.j[bt.n] = j;
+        bt.hist[bt.n] = hist[kk];
+        if (roll) bt.roll[bt.n] = roll[kk];
+        bt.n += now;
+        if (bt.n == kBatch) flush();
+      }
     }
-    pair_balance_.record(th, nth, omp_get_wtime() - start_s);
-  }
-  pair_balance_.rebalance();
+    flush();
+    pair_block_sums_[b] = s;
+  });
 }
 
 }  // namespace pfw

@@ -7,8 +7,6 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <omp.h>
-
 #include "pfw/kernels/integrator.hpp"
 
 namespace pfw {
@@ -17,8 +15,6 @@ namespace {
 constexpr std::size_t kParticleBlock = 256;  // fixed block size: reductions in block order are thread-count independent
 constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
 constexpr std::size_t kWallPrefetchAhead = 8;  // particles
-
-std::size_t blocks(std::size_t n, std::size_t b) { return (n + b - 1) / b; }
 
 // Whether two walls share their motion, so one reference frame serves both.
 // Driven walls are compared by their whole current state: the wheel gives
@@ -344,19 +340,14 @@ void Simulation::rebuild() {
 void Simulation::particle_pass(bool kick) {
   Particles& q = parts_;
   const std::size_t n = q.size();
-  const std::size_t nb = blocks(n, kParticleBlock);
+  const std::size_t nb = block_count(n, kParticleBlock);
   const std::size_t nw = walls_.size();
   part_block_sums_.assign(nb, Sums{});
   part_block_loads_.assign(nb * nw, WallLoad{});
   part_block_mesh_forces_.resize(nb);
   const double dt = p_.step_s;
   const k::Vec3 grav = p_.gravity_mps2;
-  part_balance_.prepare(nb, omp_get_max_threads());
-#pragma omp parallel if (n >= kParallelMin)
-  {
-  const int th = omp_get_thread_num(), nth = omp_get_num_threads();
-  const double start_s = omp_get_wtime();
-  for (std::size_t b = part_balance_.first(th, nth); b < part_balance_.last(th, nth); ++b) {
+  part_balance_.run(nb, n >= kParallelMin, [&](std::size_t b) {
     Sums s;
     WallLoad* loads = part_block_loads_.data() + b * nw;
     std::vector<MeshForce>& mesh_forces = part_block_mesh_forces_[b];
@@ -395,10 +386,7 @@ void Simulation::particle_pass(bool kick) {
       }
     }
     part_block_sums_[b] = s;
-  }
-  part_balance_.record(th, nth, omp_get_wtime() - start_s);
-  }
-  part_balance_.rebalance();
+  });
 }
 
 // Contacts of particle i with the walls: adds their force and torque to f

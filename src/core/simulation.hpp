@@ -85,6 +85,7 @@ public:
   std::int64_t neighbour_builds() const { return builds_; }
   // The contact-law loop this run uses: "avx2", "baseline" or "scalar".
   const char* contact_law_isa() const;
+  void set_contact_law_vectors(ContactLawVectors v) { p_.contact_law_vectors = v; }
   std::size_t pair_list_size() const { return pairs_.size(); }
   // Particles given a half skin above the base at the last build.
   std::size_t wide_particles() const { return wide_count_; }
