@@ -61,7 +61,7 @@ struct ParticleArrays {  // read-only in this pass
 // Pass 2. __restrict throughout: without it the compiler must assume that
 // the batch may overlap the particle arrays and keeps the loop scalar. GCC 12
 // needs it both on the wrappers' parameter and on the local reference here
-// (checked by the packed square roots in the object code: sqrtpd, vsqrtpd).
+// (PairPass.LoopIsVectorised reads the object code for packed square roots).
 template <bool kRolling>
 PFW_INLINE void contact_law_loop(const ParticleArrays& p, const MaterialTable& mats, double dt, Batch& bt_ref) {
   Batch& __restrict bt = bt_ref;

@@ -10,3 +10,13 @@ add_executable(pfw_core_tests
 target_include_directories(pfw_core_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(pfw_core_tests PRIVATE pfw_core pfw_flags GTest::gtest_main)
 gtest_discover_tests(pfw_core_tests PROPERTIES LABELS "core;physics" DISCOVERY_TIMEOUT 60)
+# The pair pass's contact-law loop stays vectorised: check_vectorised.sh reads
+# the object code (optimised GCC builds on x86-64, where the loop is compiled
+# for SSE2 and AVX2).
+find_program(PFW_OBJDUMP objdump)
+if(PFW_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  add_test(NAME PairPass.LoopIsVectorised
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorised.sh "$<TARGET_OBJECTS:pfw_core>")
+  set_tests_properties(PairPass.LoopIsVectorised PROPERTIES LABELS "core;build")
+endif()
