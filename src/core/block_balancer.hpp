@@ -97,7 +97,7 @@ private:
   std::size_t nb_ = 0;
   int passes_ = 0;
   std::vector<std::size_t> start_;  // thread t computes blocks [start_[t], start_[t + 1])
-  std::vector<double> seconds_;     // each thread's time at the last pass
+  std::vector<double> seconds_;     // each thread's time, summed over the current window
 };
 
 }  // namespace pfw
