@@ -118,30 +118,42 @@ __attribute__((target("avx2"))) void law_avx2(const ParticleArrays& p, const Mat
 
 using LawFn = void (*)(const ParticleArrays&, const MaterialTable&, double, Batch& __restrict);
 
-template <bool kRolling>
-LawFn law_for(ContactLawVectors v) {
+// The copy a setting runs on this CPU.
+enum class Isa { scalar, baseline, avx2 };
+Isa isa_for(ContactLawVectors v) {
   switch (v) {
-    case ContactLawVectors::scalar: return &law_scalar<kRolling>;
-    case ContactLawVectors::baseline: return &law_baseline<kRolling>;
+    case ContactLawVectors::scalar: return Isa::scalar;
+    case ContactLawVectors::baseline: return Isa::baseline;
     case ContactLawVectors::widest: break;
   }
 #if PFW_HAVE_AVX2_PATH
-  if (__builtin_cpu_supports("avx2")) return &law_avx2<kRolling>;
+  if (__builtin_cpu_supports("avx2")) return Isa::avx2;
 #endif
-  return &law_baseline<kRolling>;
+  return Isa::baseline;
+}
+
+template <bool kRolling>
+LawFn law_for(ContactLawVectors v) {
+  switch (isa_for(v)) {
+    case Isa::scalar: return &law_scalar<kRolling>;
+    case Isa::baseline: return &law_baseline<kRolling>;
+    case Isa::avx2: break;
+  }
+#if PFW_HAVE_AVX2_PATH
+  return &law_avx2<kRolling>;
+#else
+  return &law_baseline<kRolling>;  // not reached: no AVX2 copy, isa_for never says avx2
+#endif
 }
 }  // namespace
 
 const char* Simulation::contact_law_isa() const {
-  switch (p_.contact_law_vectors) {
-    case ContactLawVectors::scalar: return "scalar";
-    case ContactLawVectors::baseline: return "baseline";
-    case ContactLawVectors::widest: break;
+  switch (isa_for(p_.contact_law_vectors)) {
+    case Isa::scalar: return "scalar";
+    case Isa::baseline: return "baseline";
+    case Isa::avx2: break;
   }
-#if PFW_HAVE_AVX2_PATH
-  if (__builtin_cpu_supports("avx2")) return "avx2";
-#endif
-  return "baseline";
+  return "avx2";
 }
 
 void Simulation::pair_forces() {
@@ -204,9 +216,7 @@ void Simulation::pair_forces() {
         const std::uint32_t j = pj[kk];
         const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], rs = ri + rad[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
-        // k::sphere_sphere's test (where rounding leaves a zero overlap,
-        // the pair counts as touching with zero force)
-        const bool now = d2 < rs * rs && d2 != 0.0;
+        const bool now = k::spheres_touch(d2, rs);  // the test of k::sphere_sphere
         if (now != static_cast<bool>(touch[kk])) {    // a contact starts or ends
           touch[kk] = now;
           if (now) {  // a new contact starts from zero history

@@ -19,13 +19,18 @@ PFW_HD inline Vec3 contact_point(Vec3 p, double r, const ContactGeom& g) {
   return p - (r - 0.5 * g.overlap_m) * g.normal;
 }
 
+// Whether two spheres at squared centre distance d2 with radii summing to rs
+// touch (coincident centres: no normal, no contact). Where rounding leaves
+// a zero overlap they count as touching, with zero force.
+PFW_HD inline bool spheres_touch(double d2, double rs) { return d2 < rs * rs && d2 != 0.0; }
+
 // Sphere i against sphere j; normal from j to i.
 PFW_HD inline ContactGeom sphere_sphere(Vec3 pi, double ri, Vec3 pj, double rj) {
   ContactGeom g;
   const Vec3 d = pi - pj;
   const double rs = ri + rj;
   const double d2 = norm2(d);
-  if (d2 >= rs * rs || d2 == 0.0) return g;
+  if (!spheres_touch(d2, rs)) return g;
   const double dist = std::sqrt(d2);
   g.overlap_m = rs - dist;
   g.normal = (1.0 / dist) * d;
