@@ -12,12 +12,13 @@
 #include "cli/scene_setup.hpp"
 #include "common/format.hpp"
 #include "common/input_error.hpp"
+#include "common/units.hpp"
 #include "ident/identify.hpp"
 #include "ident/record.hpp"
 #include "io/config_load.hpp"
 #include "io/run_writer.hpp"
 #include "pfw/version.hpp"
-#include "wheel/drop_test.hpp"
+#include "wheel/rolling_drop.hpp"
 
 namespace pfw::cli {
 
@@ -63,7 +64,7 @@ int run_drop_test(const std::string& config, const std::vector<std::string>& ove
   const int threads = set_threads(threads_wanted);
   // Building the wheel checks what only shows once the pieces meet (the fill
   // fits, the step is stable): still before anything is written.
-  wheel::DropTest test(cfg);
+  wheel::RollingDrop test(cfg);
   const Simulation& sim = test.sim();
   const std::filesystem::path out = output_dir(config, out_dir);
   const wheel::WheelModel& model = test.model();
@@ -103,7 +104,7 @@ int run_drop_test(const std::string& config, const std::vector<std::string>& ove
     writer.append_row(wheel_series,
                       {test.time_s(), e.kinetic_j, e.potential_j, e.elastic_j, e.dissipated_j, e.motor_work_j,
                        e.balance_j() - e0.balance_j(), h.centre_m.x, h.centre_m.y, h.centre_m.z,
-                       h.angular_velocity_radps * 60.0 / (2.0 * 3.14159265358979323846), test.rig().arm_angle_rad(),
+                       units::radps_to_rpm(h.angular_velocity_radps), test.rig().arm_angle_rad(),
                        test.carcass().pad_force_n(), static_cast<double>(test.escaped()),
                        static_cast<double>(test.phase())});
   };

@@ -1,5 +1,6 @@
 #include "core/particles.hpp"
 
+#include "common/units.hpp"
 #include "pfw/kernels/integrator.hpp"
 
 namespace pfw {
@@ -31,7 +32,7 @@ void Particles::permute(const std::vector<std::size_t>& order) {
 
 void set_sphere_mass(Particles& p, std::size_t i, double density_kg_per_m3) {
   const double r = p.radius_m[i];
-  const double m = density_kg_per_m3 * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+  const double m = density_kg_per_m3 * 4.0 / 3.0 * units::kPi * r * r * r;
   p.mass_kg[i] = m;
   p.inv_mass_per_kg[i] = 1.0 / m;
   p.inv_inertia_per_kg_m2[i] = 1.0 / k::solid_sphere_inertia(m, r);

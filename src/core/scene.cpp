@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/input_error.hpp"
+#include "common/units.hpp"
 #include "core/splitmix64.hpp"
 #include "pfw/kernels/integrator.hpp"
 
@@ -69,7 +70,7 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
   const double jit = pc.lattice_jitter_m;
   // Solid-body rotation with the cylinder's motion, if asked.
   const k::Vec3 ax = (1.0 / k::norm(v3(cyl->motion.axis))) * v3(cyl->motion.axis);
-  const double omega = cyl->motion.rpm * 2.0 * 3.14159265358979323846 / 60.0;
+  const double omega = units::rpm_to_radps(cyl->motion.rpm);
   for (std::size_t i = 0; i < n; ++i) {
     k::Vec3 x = sites[i].x;
     if (jit > 0.0) x += k::Vec3{rng.uniform(-jit, jit), rng.uniform(-jit, jit), rng.uniform(-jit, jit)};

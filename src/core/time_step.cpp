@@ -4,11 +4,12 @@
 #include <cstdio>
 
 #include "common/input_error.hpp"
+#include "common/units.hpp"
 
 namespace pfw {
 
 double rayleigh_time_s(const MaterialConfig& m, double radius_m) {
-  const double pi = 3.14159265358979323846;
+  const double pi = units::kPi;
   const double g = m.youngs_modulus_pa / (2.0 * (1.0 + m.poisson_ratio));
   return pi * radius_m * std::sqrt(m.density_kg_per_m3 / g) / (0.1631 * m.poisson_ratio + 0.8766);
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/units.hpp"
+
 namespace pfw {
 
 namespace {
@@ -57,7 +59,7 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
     w.motion.axis_point0_m = v3(wc.motion.axis_point_m);
     w.motion.axis_point_m = w.motion.axis_point0_m;
     w.motion.axis = unit(v3(wc.motion.axis));
-    w.motion.omega_radps = wc.motion.rpm * 2.0 * 3.14159265358979323846 / 60.0;
+    w.motion.omega_radps = units::rpm_to_radps(wc.motion.rpm);
     w.point0_m = v3(wc.point_m);
     switch (wc.kind) {
       case WallKind::plane:

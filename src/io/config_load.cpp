@@ -240,7 +240,7 @@ struct WheelSchema {
   Section<wheel::FillConfig> fill;
   Section<wheel::PadConfig> pad;
   Section<wheel::DropConfig> drop;
-  Section<wheel::RigSetup> rig;
+  Section<rig::RigConfig> rig;
   Section<wheel::WheelRunConfig> root;
 
   WheelSchema() {
@@ -305,19 +305,19 @@ struct WheelSchema {
                 "anti-alias cutoff, Hz (below sample_rate_hz / 2)")
         .numbers("radius_probe_angles_deg", &wheel::DropConfig::radius_probe_angles_deg, Need::optional, schema::any(),
                  "lab-frame angles of the carcass radius sensors, degrees (0: +x, -90: down)");
-    rig.vec3("pivot_m", &wheel::RigSetup::pivot_m, Need::optional, VecKind::any,
+    rig.vec3("pivot_m", &rig::RigConfig::pivot_m, Need::optional, VecKind::any,
              "arm hinge relative to the hub centre at the hold, m; its distance is the arm length (ASSUMED)")
-        .number("accelerometer_fraction", &wheel::RigSetup::accelerometer_fraction, Need::optional, open_closed(0, 1),
+        .number("accelerometer_fraction", &rig::RigConfig::accelerometer_fraction, Need::optional, open_closed(0, 1),
                 "accelerometer distance from the pivot / arm length (thesis: 1 / 1.2626)")
-        .number("arm_mass_kg", &wheel::RigSetup::arm_mass_kg, Need::optional, gt(0), "kg (ASSUMED)")
-        .number("arm_inertia_kgm2", &wheel::RigSetup::arm_inertia_kgm2, Need::optional, ge(0),
+        .number("arm_mass_kg", &rig::RigConfig::arm_mass_kg, Need::optional, gt(0), "kg (ASSUMED)")
+        .number("arm_inertia_kgm2", &rig::RigConfig::arm_inertia_kgm2, Need::optional, ge(0),
                 "about the arm's centre of mass, kg m^2 (ASSUMED)")
-        .number("arm_com_fraction", &wheel::RigSetup::arm_com_fraction, Need::optional, closed_open(0, 1),
+        .number("arm_com_fraction", &rig::RigConfig::arm_com_fraction, Need::optional, closed_open(0, 1),
                 "arm centre of mass distance from the pivot / arm length")
-        .number("hub_mass_kg", &wheel::RigSetup::hub_mass_kg, Need::optional, gt(0), "rim and hub, kg (ASSUMED)")
-        .number("hub_inertia_kgm2", &wheel::RigSetup::hub_inertia_kgm2, Need::optional, gt(0),
+        .number("hub_mass_kg", &rig::RigConfig::hub_mass_kg, Need::optional, gt(0), "rim and hub, kg (ASSUMED)")
+        .number("hub_inertia_kgm2", &rig::RigConfig::hub_inertia_kgm2, Need::optional, gt(0),
                 "rim and hub about the axle, kg m^2 (ASSUMED)")
-        .number("motor_max_torque_nm", &wheel::RigSetup::motor_max_torque_nm, Need::optional, gt(0),
+        .number("motor_max_torque_nm", &rig::RigConfig::motor_max_torque_nm, Need::optional, gt(0),
                 "engine torque limit at the wheel, N m (ASSUMED)");
     root.section("wheel_test", &wheel::WheelRunConfig::drop, Need::required, drop,
                  "the test: speed, drop height, hold, sensors")

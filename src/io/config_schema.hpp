@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "common/input_error.hpp"
+#include "pfw/kernels/vec3.hpp"
 
 namespace pfw::io::schema {
 
@@ -71,6 +72,8 @@ enum class Need { required, optional };
 enum class VecKind { any, direction };
 
 using Vec3 = std::array<double, 3>;
+inline Vec3 as_array(const Vec3& v) { return v; }
+inline Vec3 as_array(const k::Vec3& v) { return {v.x, v.y, v.z}; }
 
 class SectionInfo;
 
@@ -209,13 +212,16 @@ public:
                });
   }
 
-  Section& vec3(std::string key, Vec3 T::*m, Need need, VecKind kind, std::string doc) {
-    const Vec3 d = T{}.*m;
+  // V: Vec3 (std::array) or k::Vec3, the kernels' vector.
+  template <class V>
+  Section& vec3(std::string key, V T::*m, Need need, VecKind kind, std::string doc) {
+    const Vec3 d = as_array(T{}.*m);
     return add(make_key(std::move(key), "[x, y, z]", need == Need::required,
                 "[" + format_number(d[0]) + ", " + format_number(d[1]) + ", " + format_number(d[2]) + "]",
                 kind == VecKind::direction ? "non-zero; normalised" : "", std::move(doc)),
                [m, kind](const YAML::Node& n, T& t, const Context& c, const std::string& p) {
-                 t.*m = read_vec3(n, c, p, kind);
+                 const Vec3 v = read_vec3(n, c, p, kind);
+                 t.*m = V{v[0], v[1], v[2]};
                });
   }
 

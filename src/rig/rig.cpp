@@ -14,6 +14,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <LinearMath/btScalar.h>
 
+#include "common/units.hpp"
+
 // The rig needs double: float resolves positions of ~0.5 m to 6e-8 m, and so
 // a 5 us step's displacement (~1e-5 m) to ~0.3 %.
 static_assert(sizeof(btScalar) == sizeof(double), "the rig needs Bullet's double-precision build (BT_USE_DOUBLE_PRECISION)");
@@ -21,7 +23,6 @@ static_assert(sizeof(btScalar) == sizeof(double), "the rig needs Bullet's double
 namespace pfw::rig {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kArm = 0, kHub = 1;  // Bullet link indices
 
 btVector3 bt(k::Vec3 v) { return {v.x, v.y, v.z}; }
@@ -97,7 +98,7 @@ struct Rig::Impl {
     r0 = cfg.hub_start_m - cfg.pivot_m;
     length_m = k::norm(r0);
     angle0_rad = std::atan2(r0.y, r0.x);
-    omega_set_radps = cfg.rpm * 2.0 * kPi / 60.0;
+    omega_set_radps = units::rpm_to_radps(cfg.rpm);
 
     // Fixed base at the pivot (its mass is never used); link 0 the arm, its
     // frame at its centre of mass; link 1 the hub, its centre on the bearing.

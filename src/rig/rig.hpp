@@ -42,7 +42,8 @@ namespace pfw::rig {
 // dimensions, so every figure of the arm and the hub is ASSUMED, and a config
 // loader should set them (docs/rig.md lists each with its basis).
 struct RigConfig {
-  // Hinge of the arm, lab frame. ASSUMED: 0.40 m from the hub, forward of it
+  // Hinge of the arm, lab frame (a drop test config gives it relative to the
+  // hub at the hold, `rig.pivot_m`, and the drop adds hub_start_m). ASSUMED: 0.40 m from the hub, forward of it
   // (-x, the direction of travel for rpm > 0) and placed so that the arm is
   // horizontal when the hub has dropped the brief's 6 in (0.1524 m) from
   // hub_start_m (the thesis: the wheel plane and the accelerometer's axis are
@@ -61,11 +62,12 @@ struct RigConfig {
   double arm_mass_kg = 3.0;
   double arm_inertia_kgm2 = 0.04;  // about its centre of mass, about z
   double arm_com_fraction = 0.5;   // centre of mass distance from the pivot / arm length
-  // ASSUMED: rim + hub 10 kg (the brief: the wheel weighs 32.9-34.6 kg with
-  // rim, the spheres at 90 % fill ~18.3 kg, the carcass most of the rest);
+  // ASSUMED: 12.5 kg of rim and hub, so that with the carcass (5 kg/m^2,
+  // wheel_config.hpp) and 900 kg/m^3 spheres the 90 % wheel weighs 34.5 kg
+  // (thesis, Table 4-1: 34.55 kg) and the 80 % wheel 32.5 kg (32.88 kg);
   // 0.12 kg m^2 about the axle: 7 kg of 10 in rim as a thin shell at 0.127 m
   // (0.113) plus a 3 kg hub of 0.05 m radius (0.004).
-  double hub_mass_kg = 10.0;
+  double hub_mass_kg = 12.5;
   double hub_inertia_kgm2 = 0.12;  // about the axle
   double rpm = 0;                  // motor set speed of the hub about +z (lab), right-handed
   // ASSUMED: the Baja SAE engine (Briggs & Stratton 10 hp, ~19 N m at the
@@ -145,7 +147,7 @@ class Rig {
   double effective_vertical_mass_kg() const;
   // Gravity's pull on arm + hub expressed at the hub for a horizontal arm:
   // g (m_hub + arm_com_fraction m_arm). Divided by effective_vertical_mass_kg()
-  // it is the hub's free-fall acceleration there: 1.045 g with the defaults,
+  // it is the hub's free-fall acceleration there: 1.037 g with the defaults,
   // not g, since a uniform arm on its own would swing its end down at 1.5 g.
   double effective_vertical_weight_n() const;
   double time_s() const;  // steps taken x step_s

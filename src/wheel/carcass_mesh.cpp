@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/units.hpp"
 #include "wheel/chainmail.hpp"
 
 namespace pfw::wheel {
@@ -25,7 +26,7 @@ CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
   const int na = g.segments_around, nm = g.segments_meridian;
   m.around = na;
   m.meridian_segments = nm;
-  const double pi = 3.14159265358979323846;
+  const double pi = units::kPi;
   for (int im = 0; im <= nm; ++im) {
     const double phi = -phi_max + 2.0 * phi_max * im / nm;
     const double r = rc + rho * std::cos(phi), z = rho * std::sin(phi);

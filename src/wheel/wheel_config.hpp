@@ -1,7 +1,7 @@
 #pragma once
 // The rolling drop test's input: the wheel (rim, carcass, fill), the pad, the
 // test sequence and the virtual sensors, as plain structs with documented
-// defaults (the YAML loader, src/io/wheel_config_load.*, fills them; the rig's
+// defaults (the YAML loader, src/io/config_load.cpp, fills them; the rig's
 // own defaults are in src/rig/rig.hpp). All SI, units in the names. The
 // sources of the defaults are in docs/wheel.md.
 #include <cstdint>
@@ -92,24 +92,6 @@ struct DropConfig {
   std::vector<double> radius_probe_angles_deg{-90.0, 0.0, 90.0, 180.0};
 };
 
-// The rig as the config gives it (src/rig/rig.hpp has the model and the
-// basis of each default).
-struct RigSetup {
-  // The arm's hinge relative to the hub centre at the hold, lab frame; the
-  // arm length is its distance. ASSUMED: a 0.40 m arm forward of the hub,
-  // horizontal once the hub has dropped the 6 in (rig::trailing_pivot_m).
-  Vec3Array pivot_m{rig::RigConfig{}.pivot_m.x, rig::RigConfig{}.pivot_m.y, rig::RigConfig{}.pivot_m.z};
-  double accelerometer_fraction = rig::RigConfig{}.accelerometer_fraction;
-  double arm_mass_kg = rig::RigConfig{}.arm_mass_kg;
-  double arm_inertia_kgm2 = rig::RigConfig{}.arm_inertia_kgm2;
-  double arm_com_fraction = rig::RigConfig{}.arm_com_fraction;
-  // ASSUMED: 12.5 kg of rim and hub, so that with the carcass (5 kg/m^2) and
-  // the charge the wheel weighs what Table 4-1 gives (CarcassConfig).
-  double hub_mass_kg = 12.5;
-  double hub_inertia_kgm2 = rig::RigConfig{}.hub_inertia_kgm2;
-  double motor_max_torque_nm = rig::RigConfig{}.motor_max_torque_nm;
-};
-
 struct WheelRunConfig {
   std::string source_file, source_text;
   TimeConfig time;                  // duration_s is not used: the sequence decides
@@ -123,7 +105,9 @@ struct WheelRunConfig {
   FillConfig fill;
   PadConfig pad;
   DropConfig drop;
-  RigSetup rig;
+  // The arm and hub: rig.hpp has each default and its basis. The drop sets
+  // hub_start_m, rpm and step_s; pivot_m is read relative to the hub at the hold.
+  rig::RigConfig rig;
 };
 
 }  // namespace pfw::wheel

@@ -7,12 +7,12 @@
 
 #include "common/format.hpp"
 #include "common/input_error.hpp"
+#include "common/units.hpp"
 #include "core/splitmix64.hpp"
 
 namespace pfw::wheel {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 int material_index(const WheelRunConfig& cfg, const MaterialTable& mats, const std::string& key,
                    const std::string& name) {
@@ -32,10 +32,10 @@ Wall rim_wall(double radius_m, double half_width_m, int around, int material) {
   w.name = "rim";
   w.kind = WallKind::mesh;
   w.material = material;
-  const int along = std::max(1, static_cast<int>(std::ceil(2.0 * half_width_m / (2.0 * kPi * radius_m / around))));
+  const int along = std::max(1, static_cast<int>(std::ceil(2.0 * half_width_m / (units::kTwoPi * radius_m / around))));
   for (int j = 0; j <= along; ++j)
     for (int i = 0; i < around; ++i) {
-      const double th = 2.0 * kPi * i / around;
+      const double th = units::kTwoPi * i / around;
       w.vertices0_m.push_back({radius_m * std::cos(th), radius_m * std::sin(th),
                                -half_width_m + 2.0 * half_width_m * j / along});
     }
@@ -280,13 +280,13 @@ std::int64_t count_escaped(const Particles& p, const Carcass& carcass, const Car
     rim_tris.push_back({x[ib], x[last + ib], x[last + ia]});
   }
   std::int64_t escaped = 0;
-  const double step = 2.0 * kPi / static_cast<double>(n_around);
+  const double step = units::kTwoPi / static_cast<double>(n_around);
   const k::Vec3 dir{0.5772156649, 0.3183098862, 0.7071067812};  // no special direction: misses edges
   for (std::size_t i = 0; i < p.size(); ++i) {
     const k::Vec3 c{p.x_m[i], p.y_m[i], p.z_m[i]};
     const k::Vec3 l = pose.to_rim_frame(c);
     double th = std::atan2(l.y, l.x);
-    if (th < 0.0) th += 2.0 * kPi;
+    if (th < 0.0) th += units::kTwoPi;
     const auto lo = static_cast<std::size_t>(std::floor(th / step)) % n_around;
     const std::size_t hi = (lo + 1) % n_around;
     const double rho = std::hypot(l.x, l.y);

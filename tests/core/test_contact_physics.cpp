@@ -5,6 +5,7 @@
 
 #include "analytic/damped_hertz.hpp"
 #include "analytic/hertz_analytic.hpp"
+#include "common/units.hpp"
 #include "core/test_scenes.hpp"
 
 namespace pfw::testing {
@@ -17,7 +18,7 @@ constexpr double kR = 0.00635;  // the wheel's sphere: d = 12.7 mm
 struct ImpactResult { double peak_force_n, contact_time_s, restitution; };
 
 ImpactResult head_on(double v_rel, const MaterialConfig& mat, double steps_per_contact) {
-  const double m = mat.density_kg_per_m3 * 4.0 / 3.0 * M_PI * kR * kR * kR;
+  const double m = mat.density_kg_per_m3 * 4.0 / 3.0 * units::kPi * kR * kR * kR;
   const double ee = analytic::e_eff(mat.youngs_modulus_pa, mat.poisson_ratio, mat.youngs_modulus_pa, mat.poisson_ratio);
   const analytic::HertzImpact h{0.5 * m, 0.5 * kR, ee, v_rel};
   SceneSpec s;
@@ -54,7 +55,7 @@ ImpactResult head_on(double v_rel, const MaterialConfig& mat, double steps_per_c
 TEST(HertzImpact, PeakForceAndDurationAtTwoSpeeds) {
   for (double v : {0.5, 4.0}) {  // a gentle settle and the drum's rim speed
     const MaterialConfig mat = material(1.0, 0.0);
-    const double m = mat.density_kg_per_m3 * 4.0 / 3.0 * M_PI * kR * kR * kR;
+    const double m = mat.density_kg_per_m3 * 4.0 / 3.0 * units::kPi * kR * kR * kR;
     const analytic::HertzImpact h{0.5 * m, 0.5 * kR,
                                   analytic::e_eff(1e7, 0.3, 1e7, 0.3), v};
     // 400 steps per contact: the duration is counted in whole steps (0.25 %

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "common/units.hpp"
 #include "core/test_scenes.hpp"
 
 namespace pfw::testing {
@@ -22,7 +23,7 @@ struct WallRun {
 // they never meet, so the motion is regular and round-off stays round-off (a
 // dense bed would be chaotic and amplify it to anything).
 WallRun run_drum(bool deformable) {
-  const double big_r = 0.08, len = 0.06, omega = 2.0 * M_PI;
+  const double big_r = 0.08, len = 0.06, omega = 2.0 * units::kPi;
   SceneSpec s;
   s.mat = material(0.6, 0.4);
   s.gravity = {0, -9.81, 0};

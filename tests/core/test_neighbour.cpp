@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include "common/units.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/test_scenes.hpp"
 
@@ -99,7 +100,7 @@ SkinRun mesh_drum_run(bool adaptive) {
       for (int l = 0; l < 3; ++l)
         s.spheres.push_back({{-0.054 + 0.0135 * i, -0.054 + 0.0135 * j, -0.0135 + 0.0135 * l}, {}, {}});
   for (std::size_t t = 0; t < 3; ++t) s.spheres[40 + 70 * t].v = {3.0, 1.0 - static_cast<double>(t), 0.5};
-  const double omega = 4.0 * M_PI;
+  const double omega = 4.0 * units::kPi;
   auto base = build(s);
   Wall drum = mesh_drum(0.08, 0.06, 48);
   SimulationParams sp;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/units.hpp"
 #include "core/scene.hpp"
 #include "core/simulation.hpp"
 #include "pfw/kernels/integrator.hpp"
@@ -34,7 +35,7 @@ inline Particles make_particles(const std::vector<SphereInit>& s, double rho) {
   Particles p;
   p.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double r = s[i].r, m = rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double r = s[i].r, m = rho * 4.0 / 3.0 * units::kPi * r * r * r;
     p.id[i] = static_cast<std::int64_t>(i) + 1;
     p.species[i] = 0;
     p.radius_m[i] = r;
@@ -100,7 +101,7 @@ inline Wall mesh_drum(double radius_m, double length_m, int around) {
   w.kind = WallKind::mesh;
   for (int j = 0; j < 2; ++j)
     for (int i = 0; i < around; ++i) {
-      const double th = 2.0 * M_PI * i / around;
+      const double th = 2.0 * units::kPi * i / around;
       w.vertices0_m.push_back({radius_m * std::cos(th), radius_m * std::sin(th), (j - 0.5) * length_m});
     }
   w.vertices0_m.push_back({0, 0, -0.5 * length_m});
@@ -138,7 +139,7 @@ inline std::size_t slot_of(const Particles& p, std::int64_t id) {
 // Above the size at which the loops go parallel.
 inline SceneSpec spun_drum() {
   const double big_r = 0.2, half_len = 0.05, r = 0.00635, pitch = 0.0128;
-  const double omega = 131.0 * 2.0 * M_PI / 60.0;
+  const double omega = units::rpm_to_radps(131.0);
   SceneSpec s;
   s.mat = material(0.6, 0.4);
   s.gravity = {0, -9.81, 0};

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analytic/hertz_analytic.hpp"
+#include "common/units.hpp"
 #include "core/test_scenes.hpp"
 
 namespace pfw::testing {
@@ -35,7 +36,7 @@ DrumResult single_sphere_in_drum(double fr) {
   cyl.axis = {0, 0, 1};
   cyl.radius_m = big_r;
   cyl.length_m = 0.0;
-  cyl.motion.rpm = omega * 60.0 / (2.0 * M_PI);
+  cyl.motion.rpm = units::radps_to_rpm(omega);
   s.walls = {cyl};
   // Start moving with the wall (solid-body rotation, as the drum would
   // carry it): a free sphere started at rest would just roll in place at the
@@ -43,7 +44,7 @@ DrumResult single_sphere_in_drum(double fr) {
   const double rc = big_r - kR + 1e-5;
   s.spheres = {{{0, -rc, 0}, {omega * rc, 0, 0}, {0, 0, omega}}};
   auto sim = build(s);
-  const double period = 2.0 * M_PI / omega;
+  const double period = 2.0 * units::kPi / omega;
   const auto steps_per_rev = static_cast<int>(period / sim->step_s());
   sim->advance(2 * steps_per_rev);
   int above = 0;

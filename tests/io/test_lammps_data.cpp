@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "common/input_error.hpp"
+#include "common/units.hpp"
 #include "io/lammps_data.hpp"
 #include "test_util.hpp"
 
@@ -93,7 +94,7 @@ TEST(LammpsData, PeersSpunState) {
   double ke = 0.0;
   for (std::size_t i = 0; i < d.size(); ++i) {
     const double r = d.radius_m[i];
-    const double m = d.density_kg_per_m3[i] * 4.0 / 3.0 * M_PI * r * r * r;
+    const double m = d.density_kg_per_m3[i] * 4.0 / 3.0 * units::kPi * r * r * r;
     const double v2 = d.vx_mps[i] * d.vx_mps[i] + d.vy_mps[i] * d.vy_mps[i] + d.vz_mps[i] * d.vz_mps[i];
     const double w2 = d.wx_radps[i] * d.wx_radps[i] + d.wy_radps[i] * d.wy_radps[i] + d.wz_radps[i] * d.wz_radps[i];
     ke += 0.5 * m * v2 + 0.5 * 0.4 * m * r * r * w2;

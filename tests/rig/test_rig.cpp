@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstring>
 #include <numbers>
@@ -371,8 +372,11 @@ TEST(RigMotor, HoldsTheSetRpmAgainstATorqueLoadWhileHeld) {
               rig.time_s());
   EXPECT_LE(worst, bound * (1 + 1e-9));
   EXPECT_NEAR(rig.motor_torque_nm(), -kLoad_nm, 1e-9);
-  // The angle is continuous (not wrapped): ~w t.
-  EXPECT_NEAR(rig.hub().angle_rad, w_set * rig.time_s(), bound * rig.time_s());
+  // The angle is continuous (not wrapped): ~w t. The rate lags by the bound
+  // at every step, so the angle lags by bound x t exactly, plus the rounding
+  // of the angle's running sum (at most one ulp of the angle per step).
+  const double angle_rounding = 40000 * std::numeric_limits<double>::epsilon() * rig.hub().angle_rad;
+  EXPECT_NEAR(rig.hub().angle_rad, w_set * rig.time_s(), bound * rig.time_s() + angle_rounding);
 }
 
 TEST(RigMotor, TorqueLimitLetsTheHubSlowDown) {
@@ -532,7 +536,7 @@ TEST(RigConfigCheck, DefaultsAndRefusals) {
   const k::Vec3 p = trailing_pivot_m(d.hub_start_m, 0.40, kDrop_m);
   EXPECT_EQ(p.x, d.pivot_m.x);
   EXPECT_EQ(p.y, d.pivot_m.y);
-  EXPECT_NEAR(rig.effective_vertical_mass_kg(), 10.0 + (0.04 + 3.0 * 0.04) / 0.16, 1e-12);
+  EXPECT_NEAR(rig.effective_vertical_mass_kg(), 12.5 + (0.04 + 3.0 * 0.04) / 0.16, 1e-12);
   const auto refuses = [](auto edit, const char* field) {
     RigConfig c;
     edit(c);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "common/units.hpp"
 #include "wheel/carcass_mesh.hpp"
 #include "wheel/chainmail.hpp"
 
@@ -37,7 +38,7 @@ TEST(CarcassMesh, ShapeMatchesItsSurfaceOfRevolution) {
   double area = 0.0;
   for (const auto& t : m.triangles)
     area += 0.5 * k::norm(k::cross(m.nodes_m[t[1]] - m.nodes_m[t[0]], m.nodes_m[t[2]] - m.nodes_m[t[0]]));
-  const double pappus = 4.0 * M_PI * rho * (rc * phi + rho * std::sin(phi));
+  const double pappus = 4.0 * units::kPi * rho * (rc * phi + rho * std::sin(phi));
   EXPECT_LT(area, pappus);
   EXPECT_NEAR(area / pappus, 1.0, 5e-3);
   std::printf("carcass area %.5f m^2, Pappus %.5f m^2, developed width %.4f m\n", area, pappus, m.developed_width_m());

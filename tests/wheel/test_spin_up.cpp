@@ -12,13 +12,13 @@
 
 #include <cmath>
 
+#include "common/units.hpp"
 #include "io/config_load.hpp"
-#include "wheel/drop_test.hpp"
+#include "wheel/rolling_drop.hpp"
 
 namespace pfw::wheel {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Share of spheres that moved less than a diameter in the rim frame.
 double pressed_share(double rpm) {
@@ -26,7 +26,7 @@ double pressed_share(double rpm) {
       PFW_SOURCE_DIR "/configs/rdt/small.yaml",
       {"wheel_test.rpm=" + std::to_string(rpm), "fill.fill_pct=50", "wheel_test.spin_min_s=10",
        "wheel_test.spin_max_s=10"});
-  DropTest test(cfg);
+  RollingDrop test(cfg);
   const double settle_s = 1.0, window_s = 0.25 * 60.0 / rpm;  // a quarter turn of the wheel
   while (test.time_s() < settle_s) test.step();
   const Particles& p0 = test.sim().particles();
@@ -47,7 +47,7 @@ double pressed_share(double rpm) {
 }
 
 double froude(double rpm) {
-  const double w = rpm * 2.0 * kPi / 60.0;
+  const double w = units::rpm_to_radps(rpm);
   return w * w * 0.3048 / 9.81;
 }
 

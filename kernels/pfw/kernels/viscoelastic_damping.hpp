@@ -10,13 +10,15 @@
 // EPL 94:50004, give the analytical solution).
 #include <cmath>
 
+#include <numbers>
+
 #include "pfw/kernels/config.hpp"
 
 namespace pfw::k {
 
 // beta of Tsuji's form for a restitution e in (0, 1]; beta in (-1, 0].
 PFW_HD inline double tsuji_beta(double restitution) {
-  const double pi = 3.14159265358979323846;
+  const double pi = std::numbers::pi;
   const double l = std::log(restitution);
   return l / std::sqrt(l * l + pi * pi);
 }

@@ -1,35 +1,30 @@
-#include "wheel/drop_test.hpp"
+#include "wheel/rolling_drop.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "common/units.hpp"
+
 namespace pfw::wheel {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 rig::RigConfig rig_config(const WheelRunConfig& cfg, const RimPose& start, const Carcass& carcass, double step_s) {
-  rig::RigConfig r;
-  const RigSetup& s = cfg.rig;
+  rig::RigConfig r = cfg.rig;
   r.hub_start_m = start.centre_m;
-  r.pivot_m = start.centre_m + k::Vec3{s.pivot_m[0], s.pivot_m[1], s.pivot_m[2]};
-  r.accelerometer_fraction = s.accelerometer_fraction;
-  r.arm_mass_kg = s.arm_mass_kg;
-  r.arm_inertia_kgm2 = s.arm_inertia_kgm2;
-  r.arm_com_fraction = s.arm_com_fraction;
+  r.pivot_m = start.centre_m + cfg.rig.pivot_m;  // the config gives it relative to the hub at the hold
   // The beads' nodes ride with the rim (chainmail.hpp): their mass is the hub's.
-  r.hub_mass_kg = s.hub_mass_kg + carcass.bead_mass_kg();
-  r.hub_inertia_kgm2 = s.hub_inertia_kgm2 + carcass.bead_inertia_kgm2();
+  r.hub_mass_kg = cfg.rig.hub_mass_kg + carcass.bead_mass_kg();
+  r.hub_inertia_kgm2 = cfg.rig.hub_inertia_kgm2 + carcass.bead_inertia_kgm2();
   r.rpm = cfg.drop.rpm;
-  r.motor_max_torque_nm = s.motor_max_torque_nm;
   r.step_s = step_s;
   return r;
 }
 
 RimPose start_pose(const WheelRunConfig& cfg) {
   RimPose p;
-  p.omega_radps = cfg.drop.rpm * 2.0 * kPi / 60.0;
+  p.omega_radps = units::rpm_to_radps(cfg.drop.rpm);
   return p;  // hub at the origin, angle 0
 }
 
@@ -53,7 +48,7 @@ const char* phase_name(DropPhase p) {
   return "?";
 }
 
-DropTest::DropTest(const WheelRunConfig& cfg)
+RollingDrop::RollingDrop(const WheelRunConfig& cfg)
     : cfg_(cfg), model_(build_wheel(cfg, start_pose(cfg))),
       rig_(rig_config(cfg, start_pose(cfg), *model_.carcass, model_.time_step.step_s),
            k::Vec3{cfg.gravity_mps2[0], cfg.gravity_mps2[1], cfg.gravity_mps2[2]}) {
@@ -69,15 +64,15 @@ DropTest::DropTest(const WheelRunConfig& cfg)
   sample_sensors();
 }
 
-double DropTest::max_time_s() const {
+double RollingDrop::max_time_s() const {
   return cfg_.drop.spin_max_s + cfg_.drop.max_fall_s + cfg_.drop.after_impact_s;
 }
 
-double DropTest::wheel_mass_kg() const {
+double RollingDrop::wheel_mass_kg() const {
   return cfg_.rig.hub_mass_kg + model_.carcass->total_mass_kg() + model_.charge_mass_kg;
 }
 
-double DropTest::charge_relative_kinetic_j() const {
+double RollingDrop::charge_relative_kinetic_j() const {
   const Particles& q = model_.sim->particles();
   double e = 0.0;
   for (std::size_t i = 0; i < q.size(); ++i) {
@@ -88,7 +83,7 @@ double DropTest::charge_relative_kinetic_j() const {
   return e;
 }
 
-void DropTest::step() {
+void RollingDrop::step() {
   if (done()) return;
   Simulation& sim = *model_.sim;
   Carcass& carcass = *model_.carcass;
@@ -126,7 +121,7 @@ void DropTest::step() {
   update_phase();
 }
 
-void DropTest::update_phase() {
+void RollingDrop::update_phase() {
   const double t = time_s();
   const DropConfig& d = cfg_.drop;
   switch (phase_) {
@@ -177,11 +172,11 @@ void DropTest::update_phase() {
   }
 }
 
-void DropTest::check_escapes() {
+void RollingDrop::check_escapes() {
   escaped_ = count_escaped(model_.sim->particles(), *model_.carcass, model_.mesh, cfg_.rim.radius_m, pose_);
 }
 
-void DropTest::sample_sensors() {
+void RollingDrop::sample_sensors() {
   const rig::HubState h = rig_.hub();
   const Carcass& carcass = *model_.carcass;
   // Carcass radius at the probe angles: the tread row of nodes, interpolated
@@ -190,14 +185,14 @@ void DropTest::sample_sensors() {
   const std::size_t row = static_cast<std::size_t>(model_.mesh.meridian_segments / 2) * static_cast<std::size_t>(na);
   const std::vector<k::Vec3>& x = carcass.positions();
   std::vector<double> raw{accel_arm_mps2_, accel_record_mps2_, accel_centre_mps2_,
-                          h.angular_velocity_radps * 60.0 / (2.0 * kPi), carcass.pad_force_n()};
+                          units::radps_to_rpm(h.angular_velocity_radps), carcass.pad_force_n()};
   for (double deg : cfg_.drop.radius_probe_angles_deg) {
-    const double phi = deg * kPi / 180.0;
+    const double phi = units::deg_to_rad(deg);
     double best_lo = -1e300, best_hi = 1e300, r_lo = 0, r_hi = 0;
     for (int ia = 0; ia < na; ++ia) {
       const k::Vec3 d = x[row + static_cast<std::size_t>(ia)] - h.centre_m;
       double dphi = std::atan2(d.y, d.x) - phi;
-      dphi = std::remainder(dphi, 2.0 * kPi);
+      dphi = std::remainder(dphi, units::kTwoPi);
       const double r = std::hypot(d.x, d.y);
       if (dphi <= 0.0 && dphi > best_lo) { best_lo = dphi; r_lo = r; }
       if (dphi > 0.0 && dphi < best_hi) { best_hi = dphi; r_hi = r; }
@@ -224,15 +219,15 @@ void DropTest::sample_sensors() {
   s.wheel_speed_rpm = filtered[3];
   s.pad_force_n = filtered[4];
   s.carcass_radius_m.assign(filtered.begin() + 5, filtered.end());
-  double a = std::fmod(h.angle_rad, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  if (a >= 2.0 * kPi) a = 0.0;
+  double a = std::fmod(h.angle_rad, units::kTwoPi);
+  if (a < 0.0) a += units::kTwoPi;
+  if (a >= units::kTwoPi) a = 0.0;
   s.wheel_angle_rad = a;
   s.phase = static_cast<int>(phase_);
   samples_.push_back(std::move(s));
 }
 
-SystemEnergy DropTest::energy() const {
+SystemEnergy RollingDrop::energy() const {
   const EnergyLedger e = model_.sim->energy();
   const CarcassEnergy c = model_.carcass->energy();
   const rig::RigEnergy r = rig_.energy();

@@ -56,9 +56,9 @@ struct SystemEnergy {
   double balance_j() const { return kinetic_j + potential_j + elastic_j + dissipated_j - stiffness_work_j - motor_work_j; }
 };
 
-class DropTest {
+class RollingDrop {
 public:
-  explicit DropTest(const WheelRunConfig& cfg);
+  explicit RollingDrop(const WheelRunConfig& cfg);
 
   void step();
   bool done() const { return phase_ == DropPhase::done; }
