@@ -9,7 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
-#include "cli/scene_setup.hpp"
+#include "run/run_context.hpp"
+#include "run/scene_run.hpp"
 #include "pfw/version.hpp"
 
 namespace pfw::cli {
@@ -27,8 +28,8 @@ struct BenchArgs {
 };
 
 int bench_command(const BenchArgs& a) {
-  LoadedScene ls = load_scene(a.config, a.overrides);
-  const int threads = set_threads(a.threads);
+  run::LoadedScene ls = run::load_scene(a.config, a.overrides);
+  const int threads = run::set_threads(a.threads);
   Simulation& sim = *ls.scene.sim;
   sim.set_contact_law_vectors(a.contact_law == "scalar"     ? ContactLawVectors::scalar
                               : a.contact_law == "baseline" ? ContactLawVectors::baseline
@@ -40,9 +41,9 @@ int bench_command(const BenchArgs& a) {
   sim.advance(a.settle_steps);
   const std::int64_t builds0 = sim.neighbour_builds();
   const StageTiming split0 = sim.timing();
-  const double t0 = wall_clock_s();
+  const double t0 = run::wall_clock_s();
   sim.advance(a.steps);
-  const double seconds = wall_clock_s() - t0;
+  const double seconds = run::wall_clock_s() - t0;
   const SeriesSample s = sim.sample();
   nlohmann::json j = {
       {"config", a.config},
@@ -61,7 +62,7 @@ int bench_command(const BenchArgs& a) {
       {"pairs_in_list", sim.pair_list_size()},
       {"time_step_s", sim.step_s()},
       {"kinetic_j", s.energy.kinetic_total_j()},
-      {"peak_rss_mb", peak_rss_mb()}};
+      {"peak_rss_mb", run::peak_rss_mb()}};
   const StageTiming& split = sim.timing();
   j["stage_seconds"] = {{"integrate", split.integrate_s - split0.integrate_s},
                         {"rebuild_check", split.rebuild_check_s - split0.rebuild_check_s},
@@ -74,7 +75,7 @@ int bench_command(const BenchArgs& a) {
     std::printf("  %lld steps in %.3f s: %.3g particle-steps/s, %.2f contacts/particle, %lld rebuilds, peak RSS %.1f MB, contact law %s\n",
                 static_cast<long long>(a.steps), seconds, j["particle_steps_per_s"].get<double>(),
                 j["contacts_per_particle"].get<double>(), static_cast<long long>(sim.neighbour_builds() - builds0),
-                peak_rss_mb(), sim.contact_law_isa());
+                run::peak_rss_mb(), sim.contact_law_isa());
     std::printf("  time split: %s\n", j["stage_seconds"].dump().c_str());
   }
   return 0;

@@ -14,10 +14,8 @@
 // The values are those of one contact at a time, bit for bit (the same
 // operations on the same operands, no contraction: -ffp-contract=off), so
 // runs are identical at any vector width and thread count (PairPass.*).
-// Measured on the peers' spun drum, 1,500 steps at 1 thread (`pfwheel bench
-// --contact-law`): the pair pass took 4.34 s as one loop with the test
-// inside; in batches 3.8 s one contact at a time, 3.2 s with SSE2, 2.55 s
-// with AVX2 (docs/benchmarks.md). The rolling law (EPSD) has
+// What each vector width gains: docs/benchmarks.md (`pfwheel bench
+// --contact-law`). The rolling law (EPSD) has
 // conditional stores the compiler does not vectorise: with rolling
 // resistance on, the loop runs one contact at a time, at the same bits.
 #include <algorithm>

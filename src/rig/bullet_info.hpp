@@ -1,7 +1,6 @@
 #pragma once
-// The rig (issue 3) is the only part of pfwheel that sees Bullet. Until the
-// rig lands, this is its one entry point: the linked Bullet version, printed
-// by `pfwheel --version` so that every run names the physics library it uses.
+// The linked Bullet version, printed by `pfwheel --version` so that every
+// run names the physics library it uses (only src/rig sees Bullet).
 #include <string>
 
 namespace pfw::rig {

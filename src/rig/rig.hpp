@@ -1,5 +1,5 @@
 #pragma once
-// The rolling drop test rig (issue 3) in Bullet: the Baja's rear suspension
+// The rolling drop test rig in Bullet: the Baja's rear suspension
 // arm, swinging freely on a hinge (axis z) about a fixed pivot, and the hub
 // (rim + hub, one rigid body) on a bearing (axis z) at the arm's end, driven by
 // a motor that holds a set rpm relative to the lab, as the engine did. The

@@ -2,9 +2,9 @@
 // The chainmail carcass as a net of point masses joined by tension-only links
 // (kernels/pfw/kernels/tension_link.hpp): the mass of the rings sits at the
 // nodes, the links carry tension only, and fixed nodes (the beads, clamped to
-// the rim) follow a prescribed position. First piece of issue 3: the net on
-// its own, integrated by velocity Verlet; the coupling to the spheres and the
-// rim comes with the wheel.
+// the rim) follow a prescribed position. The net on its own, integrated by
+// velocity Verlet; the coupling to the spheres and the rim is the carcass's
+// (carcass.hpp).
 #include <cstdint>
 #include <functional>
 #include <vector>

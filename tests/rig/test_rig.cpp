@@ -196,7 +196,7 @@ LsdofResult run_lsdof(double fn_hz, double zeta) {
   return r;
 }
 
-// Tolerance 1 % (issue 3). The spring sees k L^2 cos^2(phi): the small-angle
+// Tolerance 1 %. The spring sees k L^2 cos^2(phi): the small-angle
 // nonlinearity lowers the frequency by at most sin^2(phi_max) / 2, which must
 // stay inside a fifth of it.
 constexpr double kLsdofTol = 0.01;

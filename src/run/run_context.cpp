@@ -1,6 +1,4 @@
-#include "cli/scene_setup.hpp"
-
-#include "pfw/version.hpp"
+#include "run/run_context.hpp"
 
 #include <omp.h>
 #include <unistd.h>
@@ -10,11 +8,9 @@
 #include <cstdio>
 #include <fstream>
 
-#include "io/config_load.hpp"
-#include "io/lammps_data.hpp"
-#include "io/stl_reader.hpp"
+#include "pfw/version.hpp"
 
-namespace pfw::cli {
+namespace pfw::run {
 
 std::atomic<bool> g_stop_requested{false};
 
@@ -25,19 +21,6 @@ extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
 void install_stop_handlers() {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-}
-
-LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides) {
-  LoadedScene out;
-  out.config = io::load_scene_config(config_file, overrides);
-  std::vector<TriangleMesh> meshes;
-  for (const WallConfig& w : out.config.walls)
-    if (w.kind == WallKind::mesh) meshes.push_back(io::read_stl(w.mesh_file, w.mesh_scale));
-  ParticleData data;
-  const bool from_file = out.config.particles.fill == FillKind::lammps_data;
-  if (from_file) data = io::read_lammps_data(out.config.particles.data_file);
-  out.scene = build_scene(out.config, meshes, from_file ? &data : nullptr);
-  return out;
 }
 
 int set_threads(int threads) {
@@ -94,4 +77,4 @@ std::filesystem::path output_dir(const std::string& config_file, const std::stri
                          : std::filesystem::path(out_dir);
 }
 
-}  // namespace pfw::cli
+}  // namespace pfw::run

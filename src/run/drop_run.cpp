@@ -1,0 +1,199 @@
+#include "run/drop_run.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "common/format.hpp"
+#include "common/input_error.hpp"
+#include "common/units.hpp"
+#include "io/config_load.hpp"
+#include "pfw/version.hpp"
+#include "run/run_loop.hpp"
+
+namespace pfw::run {
+
+namespace {
+
+// The record starts this long before the release (a hold segment, as the
+// thesis's records have before the drop).
+constexpr double kRecordLeadS = 0.5;
+
+std::vector<double> sensor_row(const wheel::SensorSample& s) {
+  std::vector<double> r{s.time_s, s.accel_arm_mps2, s.accel_record_mps2, s.accel_centre_mps2, s.wheel_angle_rad,
+                        s.wheel_speed_rpm, s.pad_force_n};
+  r.insert(r.end(), s.carcass_radius_m.begin(), s.carcass_radius_m.end());
+  r.push_back(static_cast<double>(s.phase));
+  return r;
+}
+
+// The energy balance of the whole test: what went in (the energy at the
+// start, the motor's work, the potential energy lost) against where it is
+// (kinetic, elastic, dissipated), and the relative gap.
+nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::SystemEnergy& e) {
+  const double input = e0.kinetic_j + e0.elastic_j + e.motor_work_j + (e0.potential_j - e.potential_j);
+  const double output = e.kinetic_j + e.elastic_j + e.dissipated_j - e.stiffness_work_j;
+  return {{"input_j", input},
+          {"output_j", output},
+          {"relative_error", input != 0.0 ? (output - input) / std::fabs(input) : 0.0},
+          {"motor_work_j", e.motor_work_j},
+          {"potential_lost_j", e0.potential_j - e.potential_j},
+          {"kinetic_j", e.kinetic_j},
+          {"elastic_j", e.elastic_j},
+          {"dissipated_spheres_j", e.dissipated_spheres_j},
+          {"dissipated_carcass_j", e.dissipated_carcass_j},
+          {"stiffness_work_j", e.stiffness_work_j}};
+}
+
+double gravity_magnitude_mps2(const wheel::WheelRunConfig& cfg) {
+  return std::sqrt(cfg.gravity_mps2[0] * cfg.gravity_mps2[0] + cfg.gravity_mps2[1] * cfg.gravity_mps2[1] +
+                   cfg.gravity_mps2[2] * cfg.gravity_mps2[2]);
+}
+
+// The drop test stepped through its sequence; its series are the DEM's and
+// the wheel's, its snapshot also flushes the sensor rows gathered since.
+class DropSteps : public SteppedRun {
+public:
+  DropSteps(wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg, io::RunWriter& w) : drop_(drop) {
+    const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
+    sensors_ = w.add_table("sensors", {{"time_s"}, {"accel_arm_mps2"}, {"accel_record_mps2"}, {"accel_centre_mps2"},
+                                       {"wheel_angle_rad"}, {"wheel_speed_rpm"}, {"pad_force_n"},
+                                       {"carcass_radius_m", n_probe}, {"phase"}});
+    wheel_ = w.add_table("wheel", {{"time_s"}, {"kinetic_j"}, {"potential_j"}, {"elastic_j"}, {"dissipated_j"},
+                                   {"motor_work_j"}, {"balance_j"}, {"hub_centre_m", 3}, {"hub_speed_rpm"},
+                                   {"arm_angle_rad"}, {"pad_force_n"}, {"escaped"}, {"phase"}});
+    std::string probes;
+    for (double a : cfg.drop.radius_probe_angles_deg) probes += (probes.empty() ? "" : ", ") + format_number(a);
+    w.set_attribute("radius_probe_angles_deg", "[" + probes + "]");
+    w.set_attribute("phase_codes", "0 hold, 1 fall, 2 contact, 3 done");
+    e0_ = drop_.energy();
+  }
+  const wheel::SystemEnergy& start_energy() const { return e0_; }
+
+  void step() override { drop_.step(); }
+  bool finished() const override { return drop_.done(); }
+  std::string ended_status() const override { return drop_.escaped() > 0 ? "escaped" : ""; }
+  std::int64_t steps_done() const override { return drop_.sim().steps_done(); }
+  double time_s() const override { return drop_.sim().time_s(); }
+  double end_time_s() const override { return drop_.max_time_s(); }
+  void write_series(io::RunWriter& w) override {
+    w.append_series(drop_.sim().sample());
+    const wheel::SystemEnergy e = drop_.energy();
+    const rig::HubState h = drop_.rig().hub();
+    w.append_row(wheel_, {drop_.time_s(), e.kinetic_j, e.potential_j, e.elastic_j, e.dissipated_j, e.motor_work_j,
+                          e.balance_j() - e0_.balance_j(), h.centre_m.x, h.centre_m.y, h.centre_m.z,
+                          units::radps_to_rpm(h.angular_velocity_radps), drop_.rig().arm_angle_rad(),
+                          drop_.carcass().pad_force_n(), static_cast<double>(drop_.escaped()),
+                          static_cast<double>(drop_.phase())});
+  }
+  void write_snapshot(io::RunWriter& w) override {
+    for (; sensor_rows_ < drop_.samples().size(); ++sensor_rows_)
+      w.append_row(sensors_, sensor_row(drop_.samples()[sensor_rows_]));
+    const Simulation& sim = drop_.sim();
+    w.write_snapshot(sim.steps_done(), sim.time_s(), sim.particles());  // flushes the file
+  }
+
+private:
+  wheel::RollingDrop& drop_;
+  int sensors_ = 0, wheel_ = 0;
+  std::size_t sensor_rows_ = 0;
+  wheel::SystemEnergy e0_;
+};
+
+nlohmann::json identified_json(const ident::IdentResult& r) {
+  const ident::LsdofParams& p = r.chosen();
+  return {{"method", ident::method_name(r.method)}, {"zeta", p.zeta},       {"fd_hz", p.fd_hz},
+          {"fn_hz", p.fn_hz},                       {"k_N_per_m", p.k_N_per_m}, {"c_Ns_per_m", p.c_Ns_per_m},
+          {"mass_kg", r.mass_kg},                   {"impact_time_s", r.impact_time_s}};
+}
+
+}  // namespace
+
+ident::Record virtual_record(const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg,
+                             const std::string& status) {
+  std::vector<double> accel, angle;
+  double t_first = -1.0;
+  for (const wheel::SensorSample& s : drop.samples()) {
+    if (s.time_s < drop.release_time_s() - kRecordLeadS - 1e-12) continue;
+    if (t_first < 0.0) t_first = s.time_s;
+    accel.push_back(s.accel_record_mps2);
+    angle.push_back(s.wheel_angle_rad);
+  }
+  std::map<std::string, std::string> meta{{"rpm", format_number(cfg.drop.rpm)},
+                                          {"mass_kg", format_number(drop.wheel_mass_kg())},
+                                          {"fill_pct", format_number(cfg.fill.fill_pct)},
+                                          {"gravity_mps2", format_number(gravity_magnitude_mps2(cfg))},
+                                          {"source", "pfwheel virtual accelerometer (gain applied)"},
+                                          {"code_version", kVersion},
+                                          {"config_file", cfg.source_file},
+                                          {"carcass", io::to_string(cfg.carcass.model)},
+                                          {"status", status}};
+  ident::Record rec = ident::virtual_record(accel, cfg.drop.sample_rate_hz, meta, "virtual", t_first);
+  rec.wheel_angle_rad = angle;
+  return rec;
+}
+
+DropRun::DropRun(RunRequest request)
+    : request_(std::move(request)), cfg_(io::load_wheel_config(request_.config_file, request_.overrides)) {
+  threads_ = set_threads(request_.threads);
+  drop_ = std::make_unique<wheel::RollingDrop>(cfg_);
+  out_ = output_dir(request_.config_file, request_.out_dir);
+}
+
+DropRun::~DropRun() = default;
+
+DropRunResult DropRun::execute() {
+  wheel::RollingDrop& drop = *drop_;
+  const Simulation& sim = drop.sim();
+  io::RunWriter writer(out_, cfg_.source_file, cfg_.source_text,
+                       run_info(sim, drop.model().time_step.rayleigh_time_s, threads_, request_.command_line));
+  DropSteps steps(drop, cfg_, writer);
+  const LoopOutcome loop = run_loop(steps, writer, cfg_.output, request_.quiet);
+
+  DropRunResult r;
+  r.escaped = drop.escaped();
+  nlohmann::json identified = nullptr;
+  if (drop.release_time_s() >= 0.0) {
+    const ident::Record rec = virtual_record(drop, cfg_, loop.status);
+    ident::write_record_csv((out_ / "record.csv").string(), rec);
+    try {
+      r.identified = ident::identify(rec, ident::IdentOptions{});
+      identified = identified_json(*r.identified);
+    } catch (const InputError& e) {
+      r.identified_note = e.what();  // e.g. an interrupted run without a full window
+    }
+  }
+  io::RunSummary& sum = r.summary;
+  sum.wall_seconds = loop.wall_s;
+  sum.simulated_seconds = sim.time_s();
+  sum.steps = sim.steps_done();
+  sum.particle_steps_per_s =
+      loop.wall_s > 0 ? static_cast<double>(sim.steps_done()) * static_cast<double>(sim.particles().size()) / loop.wall_s
+                      : 0.0;
+  sum.status = loop.status;
+  const wheel::SystemEnergy e = drop.energy();
+  const wheel::WheelModel& model = drop.model();
+  sum.extra = {{"escaped", drop.escaped()},
+               {"identified", identified},
+               {"wheel_mass_kg", drop.wheel_mass_kg()},
+               {"rpm", cfg_.drop.rpm},
+               {"fill_pct", cfg_.fill.fill_pct},
+               {"carcass_model", io::to_string(cfg_.carcass.model)},
+               {"sphere_radius_m", model.sphere_radius_m},
+               {"time_step_s", sim.step_s()},
+               {"release_time_s", drop.release_time_s()},
+               {"impact_time_s", drop.impact_time_s()},
+               {"steady_at_release", drop.steady_reached()},
+               {"pad_height_m", drop.pad_height_m()},
+               {"energy_balance", energy_balance(steps.start_energy(), e)},
+               {"neighbour_builds", sim.neighbour_builds()},
+               {"peak_rss_mb", peak_rss_mb()}};
+  if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
+  writer.finish(sum);
+  r.exit_code = loop.completed()     ? kExitOk
+                : loop.interrupted() ? kExitInterrupted
+                : loop.status == "escaped" ? kExitEscaped
+                                           : kExitFailure;
+  return r;
+}
+
+}  // namespace pfw::run

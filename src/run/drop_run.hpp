@@ -1,0 +1,56 @@
+#pragma once
+// A rolling drop test run (`pfwheel run` on a config with `wheel_test:`): the
+// test in silico through the run loop, then its virtual record and the
+// identification stage on it, as the measured records go through it.
+// Writes OUT/run.h5 (+ run.xdmf), OUT/record.csv (the accelerometer in the
+// record interchange format) and OUT/summary.json with the identified model.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "ident/identify.hpp"
+#include "ident/record.hpp"
+#include "run/run_context.hpp"
+#include "run/scene_run.hpp"
+#include "wheel/rolling_drop.hpp"
+
+namespace pfw::run {
+
+// Exit status of a run stopped because spheres left the carcass.
+inline constexpr int kExitEscaped = 3;
+
+struct DropRunResult : RunResult {
+  std::optional<ident::IdentResult> identified;  // none when the record has no full window
+  std::string identified_note;                   // why not, then
+  std::int64_t escaped = 0;
+};
+
+// The record a drop test leaves: the accelerometer (with the thesis's gain)
+// from record_lead_s before the release, with the wheel angle and the run's
+// facts as metadata. status: the run's ("completed", "escaped", ...).
+ident::Record virtual_record(const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg,
+                             const std::string& status);
+
+class DropRun {
+public:
+  // Loads the config and builds the wheel; throws InputError on bad input,
+  // including what only shows once the pieces meet (the fill fits, the step
+  // is stable): nothing is written before.
+  explicit DropRun(RunRequest request);
+  ~DropRun();
+  const wheel::WheelRunConfig& config() const { return cfg_; }
+  const wheel::RollingDrop& drop() const { return *drop_; }
+  int threads() const { return threads_; }
+  const std::filesystem::path& out_dir() const { return out_; }
+  DropRunResult execute();
+
+private:
+  RunRequest request_;
+  wheel::WheelRunConfig cfg_;
+  int threads_ = 0;
+  std::unique_ptr<wheel::RollingDrop> drop_;
+  std::filesystem::path out_;
+};
+
+}  // namespace pfw::run

@@ -1,0 +1,58 @@
+#pragma once
+// What every run shares, whatever it runs: the thread count, the stop
+// signals, the wall clock and memory, the progress line, the output folder
+// and the facts a run's output records about itself.
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "core/simulation.hpp"
+#include "io/run_writer.hpp"
+
+namespace pfw::run {
+
+// threads <= 0: leave OpenMP's default (OMP_NUM_THREADS or all cores).
+int set_threads(int threads);
+
+// Set by SIGINT/SIGTERM once install_stop_handlers() has run: the run loop
+// stops at the next step with its output intact.
+extern std::atomic<bool> g_stop_requested;
+void install_stop_handlers();
+
+// Peak resident memory of this process, MB (VmHWM), or -1 where unknown.
+double peak_rss_mb();
+double wall_clock_s();
+
+// A one-line progress display (simulated time, steps/s, ETA), redrawn in
+// place; silent when stdout is not a terminal or when quiet.
+class Progress {
+public:
+  Progress(double end_time_s, bool quiet);
+  void update(double time_s, std::int64_t steps_done);
+  void finish();
+private:
+  double end_time_s_;
+  bool active_;
+  double start_wall_s_;
+  double last_draw_s_ = -1.0;
+};
+
+// What every run's output records about itself: code version, threads,
+// step, particles, walls, command line.
+io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line);
+
+// --out, or out/<config name> when none is given.
+std::filesystem::path output_dir(const std::string& config_file, const std::string& out_dir);
+
+// What the caller asks of a run (the command line's words).
+struct RunRequest {
+  std::string config_file;
+  std::vector<std::string> overrides;  // key.path=value, as --set
+  std::string out_dir;                 // empty: out/<config name>
+  int threads = 0;                     // <= 0: OpenMP's default
+  bool quiet = false;                  // no progress line
+  std::string command_line;            // stored in run.h5
+};
+
+}  // namespace pfw::run

@@ -1,0 +1,51 @@
+#pragma once
+// A scene run (`pfwheel run` on a scene config): load and validate the config,
+// read the files it names and build the scene (everything that can fail on
+// bad input, before any output), then run it through the run loop, writing
+// OUT/run.h5, run.xdmf and summary.json.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "core/scene_config.hpp"
+#include "io/run_writer.hpp"
+#include "run/run_context.hpp"
+
+namespace pfw::run {
+
+struct LoadedScene {
+  SceneConfig config;
+  BuiltScene scene;
+};
+
+// Everything that can fail on bad input happens here, before any output
+// (also what `pfwheel bench` runs on).
+LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides);
+
+struct RunResult {
+  io::RunSummary summary;  // as written to summary.json
+  int exit_code = 0;       // kExitOk, kExitInterrupted, ...
+};
+
+class SceneRun {
+public:
+  // Loads and builds; throws InputError on bad input (nothing written yet).
+  explicit SceneRun(RunRequest request);
+  const LoadedScene& scene() const { return loaded_; }
+  const Simulation& sim() const { return *loaded_.scene.sim; }
+  std::int64_t total_steps() const { return total_steps_; }
+  int threads() const { return threads_; }
+  const std::filesystem::path& out_dir() const { return out_; }
+  // Runs to the end (or a stop signal) and writes the outputs.
+  RunResult execute();
+
+private:
+  RunRequest request_;
+  LoadedScene loaded_;
+  int threads_ = 0;
+  std::filesystem::path out_;
+  std::int64_t total_steps_ = 0;
+};
+
+}  // namespace pfw::run
