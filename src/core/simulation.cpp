@@ -75,6 +75,7 @@ void Simulation::step() {
   for (Wall& w : walls_) w.place(time_s_);
   const auto t1 = clock::now();
   const bool rebuild_now = needs_rebuild();
+  if (rebuild_now && particles_within_skins_) ++builds_for_meshes_;
   const auto t2 = clock::now();
   if (rebuild_now) rebuild();
   const auto t3 = clock::now();
@@ -152,6 +153,7 @@ double Simulation::mesh_displacement_m(std::size_t wall, std::size_t f, const Fr
 }
 
 bool Simulation::needs_rebuild() {
+  particles_within_skins_ = false;
   const int nf = static_cast<int>(frame_wall_.size());
   FrameMap maps[kMaxFrames];
   for (int f = 0; f < nf; ++f) maps[f] = frame_map(static_cast<std::size_t>(f));
@@ -190,6 +192,7 @@ bool Simulation::frames_pass(const FrameMap* maps, const bool* use) {
   }
   for (int f = 0; f < nf; ++f) {
     if (!use[f] || over[f] > 0.0) continue;
+    particles_within_skins_ = true;
     bool mesh_ok = true;
     for (std::size_t wi = 0; wi < walls_.size() && mesh_ok; ++wi)
       if (walls_[wi].kind == WallKind::mesh &&

@@ -42,6 +42,18 @@ struct StageTiming {
   double rebuild_s = 0;        // binning, re-sorting, pair search, history carry-over
   double pair_forces_s = 0;    // particle-particle contacts
   double particle_pass_s = 0;  // wall contacts, force gather, second half kick, sums
+  StageTiming& operator+=(const StageTiming& o) {
+    integrate_s += o.integrate_s;
+    rebuild_check_s += o.rebuild_check_s;
+    rebuild_s += o.rebuild_s;
+    pair_forces_s += o.pair_forces_s;
+    particle_pass_s += o.particle_pass_s;
+    return *this;
+  }
+  StageTiming operator-(const StageTiming& o) const {
+    return {integrate_s - o.integrate_s, rebuild_check_s - o.rebuild_check_s, rebuild_s - o.rebuild_s,
+            pair_forces_s - o.pair_forces_s, particle_pass_s - o.particle_pass_s};
+  }
 };
 
 // How the pair pass runs its contact-law loop (pair_forces.cpp): with the
@@ -83,6 +95,9 @@ public:
   Particles& mutable_particles() { return parts_; }  // for tests that set states
   const std::vector<Wall>& walls() const { return walls_; }
   std::int64_t neighbour_builds() const { return builds_; }
+  // Of those, the builds that the particles alone did not need (each was
+  // within its skin in some frame): a mesh wall moved too far.
+  std::int64_t neighbour_builds_for_meshes() const { return builds_for_meshes_; }
   // The contact-law loop this run uses: "avx2", "baseline" or "scalar".
   const char* contact_law_isa() const;
   void set_contact_law_vectors(ContactLawVectors v) { p_.contact_law_vectors = v; }
@@ -200,7 +215,8 @@ private:
   std::vector<std::vector<k::Vec3>> mesh_build_vertices_;  // per wall (meshes): vertices at the last build
   std::vector<std::vector<k::Vec3>> mesh_node_forces_;     // per wall (deformable meshes)
   std::vector<std::vector<MeshForce>> part_block_mesh_forces_;
-  std::int64_t builds_ = 0;
+  std::int64_t builds_ = 0, builds_for_meshes_ = 0;
+  bool particles_within_skins_ = false;  // set by needs_rebuild()
   bool any_mesh_ = false;
   double rmax_m_ = 0;
 

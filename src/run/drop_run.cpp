@@ -9,6 +9,7 @@
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
 #include "run/run_loop.hpp"
+#include "run/timing_report.hpp"
 
 namespace pfw::run {
 
@@ -186,7 +187,8 @@ DropRunResult DropRun::execute() {
                {"pad_height_m", drop.pad_height_m()},
                {"energy_balance", energy_balance(steps.start_energy(), e)},
                {"neighbour_builds", sim.neighbour_builds()},
-               {"peak_rss_mb", peak_rss_mb()}};
+               {"peak_rss_mb", peak_rss_mb()},
+               {"stage_seconds_by_phase", stage_seconds_by_phase_json(drop)}};
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
   writer.finish(sum);
   r.exit_code = loop.completed()     ? kExitOk

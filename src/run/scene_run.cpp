@@ -7,6 +7,7 @@
 #include "io/lammps_data.hpp"
 #include "io/stl_reader.hpp"
 #include "run/run_loop.hpp"
+#include "run/timing_report.hpp"
 
 namespace pfw::run {
 
@@ -75,7 +76,8 @@ RunResult SceneRun::execute() {
                {"wall_contacts", last.wall_contacts},
                {"peak_rss_mb", peak_rss_mb()},
                {"kinetic_j", e.kinetic_total_j()},
-               {"dissipated_j", e.dissipated_total_j()}};
+               {"dissipated_j", e.dissipated_total_j()},
+               {"stage_seconds", stage_seconds_json(sim.timing())}};
   writer.finish(sum);
   r.exit_code = loop.interrupted() ? kExitInterrupted : loop.completed() ? kExitOk : kExitFailure;
   return r;

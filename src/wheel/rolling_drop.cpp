@@ -1,6 +1,7 @@
 #include "wheel/rolling_drop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -27,6 +28,20 @@ RimPose start_pose(const WheelRunConfig& cfg) {
   p.omega_radps = units::rpm_to_radps(cfg.drop.rpm);
   return p;  // hub at the origin, angle 0
 }
+
+// Wall time since the last lap, s.
+class StageClock {
+public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 
 RimPose pose_of(const rig::HubState& h) {
   RimPose p;
@@ -88,6 +103,9 @@ void RollingDrop::step() {
   Simulation& sim = *model_.sim;
   Carcass& carcass = *model_.carcass;
   const bool chainmail = !carcass.rigid();
+  DropStageTiming& timing = timing_[static_cast<std::size_t>(phase_)];
+  ++timing.steps;
+  StageClock clock;
   // 1. The rig: every load on the rim at t (spheres on the rim wall, and on
   // the rigid carcass, which is part of the rim; the carcass's beads and
   // contacts) moves the hub to t + dt.
@@ -106,19 +124,69 @@ void RollingDrop::step() {
   accel_arm_mps2_ = rig_.accelerometer_vertical_mps2();
   accel_record_mps2_ = rig_.accelerometer_record_mps2();
   accel_centre_mps2_ = (pose_.velocity_mps.y - v0) / model_.time_step.step_s;
+  timing.rig_s += clock.lap();
   // 2. The carcass's first half step, the beads at the new pose.
   carcass.begin_step(pose_, pad_);
+  timing.carcass_s += clock.lap();
   // 3. The DEM at t + dt.
   for (std::size_t w : {model_.rim_wall, model_.carcass_wall})
     sim.set_wall_pose(w, pose_.centre_m, pose_.angle_rad, pose_.velocity_mps, pose_.omega_radps);
   if (chainmail) sim.set_mesh_nodes(model_.carcass_wall, carcass.positions(), carcass.velocities());
+  timing.mesh_update_s += clock.lap();
+  const StageTiming dem0 = sim.timing();
+  const std::int64_t builds0 = sim.neighbour_builds(), mesh_builds0 = sim.neighbour_builds_for_meshes();
   sim.step();
+  timing.dem_s += clock.lap();
+  timing.dem += sim.timing() - dem0;
+  timing.neighbour_builds += sim.neighbour_builds() - builds0;
+  timing.neighbour_builds_for_meshes += sim.neighbour_builds_for_meshes() - mesh_builds0;
   // 4. The carcass's second half with the spheres' forces at t + dt.
   static const std::vector<k::Vec3> kNone;
   carcass.end_step(chainmail ? sim.mesh_node_forces(model_.carcass_wall) : kNone);
+  timing.carcass_s += clock.lap();
   sample_sensors();
+  timing.sensors_s += clock.lap();
   if (sim.steps_done() % model_.steps_per_sample == 0) check_escapes();
+  timing.escapes_s += clock.lap();
   update_phase();
+  timing.sequence_s += clock.lap();
+}
+
+DropStageTiming& DropStageTiming::operator+=(const DropStageTiming& o) {
+  steps += o.steps;
+  neighbour_builds += o.neighbour_builds;
+  neighbour_builds_for_meshes += o.neighbour_builds_for_meshes;
+  rig_s += o.rig_s;
+  carcass_s += o.carcass_s;
+  mesh_update_s += o.mesh_update_s;
+  dem_s += o.dem_s;
+  dem += o.dem;
+  sensors_s += o.sensors_s;
+  escapes_s += o.escapes_s;
+  sequence_s += o.sequence_s;
+  return *this;
+}
+
+DropStageTiming DropStageTiming::operator-(const DropStageTiming& o) const {
+  DropStageTiming d = *this;
+  d.steps -= o.steps;
+  d.neighbour_builds -= o.neighbour_builds;
+  d.neighbour_builds_for_meshes -= o.neighbour_builds_for_meshes;
+  d.rig_s -= o.rig_s;
+  d.carcass_s -= o.carcass_s;
+  d.mesh_update_s -= o.mesh_update_s;
+  d.dem_s -= o.dem_s;
+  d.dem = dem - o.dem;
+  d.sensors_s -= o.sensors_s;
+  d.escapes_s -= o.escapes_s;
+  d.sequence_s -= o.sequence_s;
+  return d;
+}
+
+DropStageTiming RollingDrop::timing_total() const {
+  DropStageTiming t;
+  for (const DropStageTiming& p : timing_) t += p;
+  return t;
 }
 
 void RollingDrop::update_phase() {

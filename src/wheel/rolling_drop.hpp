@@ -17,6 +17,7 @@
 //   loads:   rim wall + carcass (beads, rim contacts; pad for `rigid`) -> hub
 // Sensors are sampled every step through their anti-alias filters and kept
 // every steps_per_sample steps.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -56,6 +57,26 @@ struct SystemEnergy {
   double balance_j() const { return kinetic_j + potential_j + elastic_j + dissipated_j - stiffness_work_j - motor_work_j; }
 };
 
+// Wall time spent in each stage of the drop test's step, s, and the steps
+// taken: per phase of the sequence (timing()) or over the whole run
+// (timing_total()). The DEM's own split (StageTiming) is part of it. For
+// `pfwheel bench` and the run's summary: where a drop test spends its time.
+struct DropStageTiming {
+  std::int64_t steps = 0;
+  std::int64_t neighbour_builds = 0, neighbour_builds_for_meshes = 0;  // Simulation's, in these steps
+  double rig_s = 0;          // the Bullet rig's step and the loads handed to it
+  double carcass_s = 0;      // the net: links, pad and rim contacts, both half steps
+  double mesh_update_s = 0;  // the rim and carcass placed in the DEM (poses, mesh nodes)
+  double dem_s = 0;          // Simulation::step: the spheres, their walls and the carcass mesh
+  StageTiming dem;           // its split
+  double sensors_s = 0;      // sensor channels and their anti-alias filters
+  double escapes_s = 0;      // the screening for spheres outside the carcass
+  double sequence_s = 0;     // the hold's steady test, release, impact
+  double total_s() const { return rig_s + carcass_s + mesh_update_s + dem_s + sensors_s + escapes_s + sequence_s; }
+  DropStageTiming& operator+=(const DropStageTiming& o);
+  DropStageTiming operator-(const DropStageTiming& o) const;
+};
+
 class RollingDrop {
 public:
   explicit RollingDrop(const WheelRunConfig& cfg);
@@ -68,6 +89,8 @@ public:
   double max_time_s() const;
 
   const Simulation& sim() const { return *model_.sim; }
+  // For timing only: the same results at any choice (Simulation).
+  void set_contact_law_vectors(ContactLawVectors v) { model_.sim->set_contact_law_vectors(v); }
   const WheelModel& model() const { return model_; }
   const rig::Rig& rig() const { return rig_; }
   const Carcass& carcass() const { return *model_.carcass; }
@@ -83,6 +106,9 @@ public:
   // and hub, carcass, charge, kg.
   double wheel_mass_kg() const;
   RimPose pose() const { return pose_; }
+  // Indexed by DropPhase (the phase a step began in).
+  const std::array<DropStageTiming, 4>& timing() const { return timing_; }
+  DropStageTiming timing_total() const;
 
 private:
   void sample_sensors();
@@ -108,6 +134,7 @@ private:
   std::vector<std::vector<double>> aa_state_;  // per channel: 2 values per section
   std::vector<SensorSample> samples_;
   double accel_arm_mps2_ = 0, accel_record_mps2_ = 0, accel_centre_mps2_ = 0;  // over the last DEM step
+  std::array<DropStageTiming, 4> timing_;
 };
 
 }  // namespace pfw::wheel

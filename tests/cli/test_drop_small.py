@@ -48,6 +48,34 @@ def test_outputs_and_summary(drop):
     assert "identified (pia)" in stdout
 
 
+def test_stage_times_cover_every_step(drop):
+    # stage_seconds_by_phase: the phases that took steps, and "all"; their
+    # step counts add up to the run's, each stage's time to the total.
+    s = json.loads((drop[0] / "summary.json").read_text())
+    by = s["stage_seconds_by_phase"]
+    assert set(by) == {"hold", "fall", "contact", "all"}
+    assert sum(by[p]["steps"] for p in ("hold", "fall", "contact")) == by["all"]["steps"] == s["steps"]
+    # The first list is built with the wheel, before the first step.
+    assert by["all"]["neighbour_builds"] == s["neighbour_builds"] - 1
+    stages = ("rig", "carcass", "mesh_update", "dem", "sensors", "escapes", "sequence")
+    for p in by.values():
+        assert all(p[k] >= 0 for k in stages)
+        assert p["total"] == pytest.approx(sum(p[k] for k in stages), rel=1e-9)
+        assert 0 <= p["neighbour_builds_for_meshes"] <= p["neighbour_builds"]
+    assert by["all"]["total"] <= s["wall_seconds"]
+
+
+def test_bench_on_a_drop_test_reports_its_stages():
+    r = run(["bench", SMALL, "--steps", "40", "--settle-steps", "10", "--threads", "1", "--json"])
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert j["particles"] == 1350 and j["steps"] == 40 and j["drop_phase"] == "hold"
+    assert j["particle_steps_per_s"] > 0
+    d = j["drop_stage_seconds"]
+    assert d["steps"] == 40 and d["total"] <= j["seconds"]
+    assert set(d["dem_split"]) == set(j["stage_seconds"])
+
+
 def test_energy_balance_closes_within_one_percent(drop):
     # motor work + potential energy lost + the energy at the start = kinetic +
     # elastic + dissipated (by kind). The coupling of rig, net and spheres is
