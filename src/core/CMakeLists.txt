@@ -1,5 +1,6 @@
 add_library(pfw_core STATIC
   materials.cpp
+  mesh_watch.cpp
   neighbour_grid.cpp
   pair_forces.cpp
   particles.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "common/format.hpp"
@@ -250,6 +251,67 @@ bool ray_crosses(k::Vec3 o, k::Vec3 d, k::Vec3 a, k::Vec3 b, k::Vec3 c) {
   if (v < 0.0 || u + v > 1.0) return false;
   return k::dot(e2, qv) * inv > 0.0;
 }
+
+// The crossings of rays along one direction d with a set of triangles. A ray
+// can only cross a triangle whose projection on the plane normal to d holds
+// the ray's foot, so the triangles are binned by their projections' boxes
+// (padded well beyond round-off) and a ray is tested only against those
+// over its foot: the same count as testing every triangle, at a few tests
+// a ray instead of thousands.
+class RayGrid {
+public:
+  RayGrid(k::Vec3 d, std::vector<std::array<k::Vec3, 3>> tris) : d_(d), tris_(std::move(tris)) {
+    const k::Vec3 helper = std::fabs(d.x) < 0.9 ? k::Vec3{1, 0, 0} : k::Vec3{0, 1, 0};
+    e1_ = k::cross(d, helper);
+    e1_ = (1.0 / k::norm(e1_)) * e1_;
+    e2_ = k::cross(d, e1_);
+    e2_ = (1.0 / k::norm(e2_)) * e2_;
+    std::vector<std::array<double, 4>> boxes;  // u0, u1, v0, v1
+    double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300, area = 0.0;
+    for (const auto& t : tris_) {
+      std::array<double, 4> b{1e300, -1e300, 1e300, -1e300};
+      for (const k::Vec3& p : t) {
+        const double u = k::dot(p, e1_), v = k::dot(p, e2_);
+        b = {std::min(b[0], u), std::max(b[1], u), std::min(b[2], v), std::max(b[3], v)};
+      }
+      const double pad = 1e-9 * (1.0 + std::max({std::fabs(b[0]), std::fabs(b[1]), std::fabs(b[2]), std::fabs(b[3])}));
+      b = {b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad};
+      boxes.push_back(b);
+      u_lo = std::min(u_lo, b[0]); u_hi = std::max(u_hi, b[1]);
+      v_lo = std::min(v_lo, b[2]); v_hi = std::max(v_hi, b[3]);
+      area += (b[1] - b[0]) * (b[3] - b[2]);
+    }
+    if (tris_.empty()) return;
+    u0_ = u_lo;
+    v0_ = v_lo;
+    cell_ = std::max(std::sqrt(area / static_cast<double>(tris_.size())), 1e-9 * (1.0 + (u_hi - u_lo) + (v_hi - v_lo)));
+    nu_ = std::min<long>(4096, static_cast<long>((u_hi - u_lo) / cell_) + 1);
+    nv_ = std::min<long>(4096, static_cast<long>((v_hi - v_lo) / cell_) + 1);
+    cells_.assign(static_cast<std::size_t>(nu_ * nv_), {});
+    for (std::size_t t = 0; t < boxes.size(); ++t)
+      for (long iu = bin(boxes[t][0], u0_, nu_); iu <= bin(boxes[t][1], u0_, nu_); ++iu)
+        for (long iv = bin(boxes[t][2], v0_, nv_); iv <= bin(boxes[t][3], v0_, nv_); ++iv)
+          cells_[static_cast<std::size_t>(iu * nv_ + iv)].push_back(static_cast<std::uint32_t>(t));
+  }
+  int crossings(k::Vec3 o) const {
+    if (tris_.empty()) return 0;
+    const long iu = bin(k::dot(o, e1_), u0_, nu_), iv = bin(k::dot(o, e2_), v0_, nv_);
+    int n = 0;
+    for (std::uint32_t t : cells_[static_cast<std::size_t>(iu * nv_ + iv)])
+      n += ray_crosses(o, d_, tris_[t][0], tris_[t][1], tris_[t][2]);
+    return n;
+  }
+
+private:
+  long bin(double x, double x0, long n) const {
+    return std::clamp<long>(static_cast<long>(std::floor((x - x0) / cell_)), 0, n - 1);
+  }
+  k::Vec3 d_, e1_, e2_;
+  std::vector<std::array<k::Vec3, 3>> tris_;
+  double u0_ = 0, v0_ = 0, cell_ = 1;
+  long nu_ = 1, nv_ = 1;
+  std::vector<std::vector<std::uint32_t>> cells_;
+};
 }  // namespace
 
 std::int64_t count_escaped(const Particles& p, const Carcass& carcass, const CarcassMesh& mesh, double rim_radius_m,
@@ -282,6 +344,7 @@ std::int64_t count_escaped(const Particles& p, const Carcass& carcass, const Car
   std::int64_t escaped = 0;
   const double step = units::kTwoPi / static_cast<double>(n_around);
   const k::Vec3 dir{0.5772156649, 0.3183098862, 0.7071067812};  // no special direction: misses edges
+  std::unique_ptr<RayGrid> rays;  // built for the first sphere the screen flags
   for (std::size_t i = 0; i < p.size(); ++i) {
     const k::Vec3 c{p.x_m[i], p.y_m[i], p.z_m[i]};
     const k::Vec3 l = pose.to_rim_frame(c);
@@ -291,10 +354,13 @@ std::int64_t count_escaped(const Particles& p, const Carcass& carcass, const Car
     const std::size_t hi = (lo + 1) % n_around;
     const double rho = std::hypot(l.x, l.y);
     if (inside_meridian(rho, l.z, sections[lo]) || inside_meridian(rho, l.z, sections[hi])) continue;
-    int crossings = 0;
-    for (const auto& t : mesh.triangles) crossings += ray_crosses(c, dir, x[t[0]], x[t[1]], x[t[2]]);
-    for (const auto& t : rim_tris) crossings += ray_crosses(c, dir, t[0], t[1], t[2]);
-    if (crossings % 2 == 0) ++escaped;
+    if (!rays) {
+      std::vector<std::array<k::Vec3, 3>> tris;
+      for (const auto& t : mesh.triangles) tris.push_back({x[t[0]], x[t[1]], x[t[2]]});
+      tris.insert(tris.end(), rim_tris.begin(), rim_tris.end());
+      rays = std::make_unique<RayGrid>(dir, std::move(tris));
+    }
+    if (rays->crossings(c) % 2 == 0) ++escaped;
   }
   return escaped;
 }
