@@ -27,7 +27,7 @@ from scipy import signal  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pfw_record import read_record  # noqa: E402
 
-ORDER, CUTOFF_HZ = 12, 28.0  # src/ident/butterworth.hpp defaults
+ORDER, CUTOFF_HZ = 12, 28.0  # src/signal/butterworth.hpp defaults
 
 
 def main():

@@ -7,6 +7,8 @@ add_dependencies(pfw_common pfw_version_header)
 
 # Dependencies point one way along the data flow:
 #   kernels -> core -> io -> cli ;  ident -> io -> cli ;  ident -> diagnose -> cli
+#   signal -> ident ;  signal -> wheel (its sensors' anti-alias filter)
+add_subdirectory(signal)
 add_subdirectory(core)
 add_subdirectory(rig)
 add_subdirectory(wheel)

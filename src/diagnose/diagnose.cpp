@@ -12,7 +12,7 @@
 
 #include "common/input_error.hpp"
 #include "diagnose/models.hpp"
-#include "ident/spectrum.hpp"
+#include "signal/spectrum.hpp"
 
 namespace pfw::diagnose {
 namespace {
@@ -143,9 +143,9 @@ ResidualStats residual_stats(const Segment& seg, const std::vector<double>& res,
   m3 /= double(w.size());
   st.mean_mps2 = m;
   st.skewness = m2 > 0 ? m3 / std::pow(m2, 1.5) : 0.0;
-  const auto sp = ident::amplitude_spectrum(w, seg.fs_hz);
+  const auto sp = signal::amplitude_spectrum(w, seg.fs_hz);
   const double fmin = seg.fs_hz / double(w.size());
-  const auto pk = ident::highest_peak(sp, fmin);
+  const auto pk = signal::highest_peak(sp, fmin);
   st.peak_hz = pk.f_hz;
   double tot = 0, near = 0;
   for (std::size_t i = 0; i < sp.f_hz.size(); ++i) {
@@ -265,7 +265,7 @@ Prepared prepare(const ident::Record& rec, const DiagnoseOptions& opt, bool held
   s.dt_s = 1.0 / id.fs_hz;
   s.fs_hz = id.fs_hz;
   s.gravity_mps2 = id.gravity_mps2;
-  s.sos = ident::butter_lowpass(opt.ident.filter_order, opt.ident.cutoff_hz, id.fs_hz);
+  s.sos = signal::butter_lowpass(opt.ident.filter_order, opt.ident.cutoff_hz, id.fs_hz);
   s.filtered.assign(trace.filtered.begin() + std::ptrdiff_t(first), trace.filtered.begin() + std::ptrdiff_t(last));
   if (const auto rpm = rec.meta_number("rpm")) s.rotation_hz = std::abs(*rpm) / 60.0;
   if (rec.wheel_angle_rad) {
@@ -328,7 +328,7 @@ Eigen::VectorXd project(const Segment& s, const std::vector<std::vector<double>>
   Eigen::MatrixXd X(Eigen::Index(s.mask.size()), Eigen::Index(cols.size()));
   Eigen::VectorXd Y(Eigen::Index(s.mask.size()));
   std::vector<std::vector<double>> fc;
-  for (const auto& c : cols) fc.push_back(ident::sosfiltfilt(s.sos, c));
+  for (const auto& c : cols) fc.push_back(signal::sosfiltfilt(s.sos, c));
   for (std::size_t j = 0; j < s.mask.size(); ++j) {
     for (std::size_t k = 0; k < cols.size(); ++k) X(Eigen::Index(j), Eigen::Index(k)) = fc[k][s.mask[j]];
     Y[Eigen::Index(j)] = y[s.mask[j]];
@@ -379,7 +379,7 @@ Fitted fit_rotation(const Segment& s, const Fitted& base, const DiagnoseOptions&
         pre[i] = 0.0;
         one[i] = 1.0;
       }
-      const auto pre_f = ident::sosfiltfilt(s.sos, pre);
+      const auto pre_f = signal::sosfiltfilt(s.sos, pre);
       std::vector<double> yt(s.raw.size());
       for (std::size_t i = 0; i < yt.size(); ++i) yt[i] = s.filtered[i] - pre_f[i];
       double best = std::numeric_limits<double>::infinity();
@@ -709,7 +709,7 @@ std::vector<Eigen::VectorXd> second_mode_starts(const Segment& s, const Fitted& 
   std::vector<double> pre, one(n, 0.0), c1, s1;
   m.fill_pre(pre);
   for (std::size_t i = s.n_pre; i < n; ++i) pre[i] = 0.0;
-  const auto pre_f = ident::sosfiltfilt(s.sos, pre);
+  const auto pre_f = signal::sosfiltfilt(s.sos, pre);
   std::vector<double> y(n);
   for (std::size_t i = 0; i < n; ++i) y[i] = s.filtered[i] - pre_f[i];
   for (std::size_t i = s.n_pre; i < n; ++i) one[i] = 1.0;

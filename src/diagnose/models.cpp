@@ -28,7 +28,7 @@ void SegmentModel::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const
 std::vector<double> SegmentModel::full_residual(const Eigen::VectorXd& p) const {
   std::vector<double> s;
   signal(p, s);
-  auto f = ident::sosfiltfilt(seg_.sos, s);
+  auto f = signal::sosfiltfilt(seg_.sos, s);
   for (std::size_t i = 0; i < f.size(); ++i) f[i] -= seg_.filtered[i];
   return f;
 }

@@ -9,7 +9,7 @@
 
 #include "ident/models.hpp"
 
-#include "ident/butterworth.hpp"
+#include "signal/butterworth.hpp"
 #include "ident/lm_fit.hpp"
 
 namespace pfw::diagnose {
@@ -25,7 +25,7 @@ struct Segment {
   std::size_t n_fall = 0;        // first free-fall sample (the release); before it the hold
   double hold_level_mps2 = 0;    // mean of the hold before release (0 for an ideal record)
   double dt_s = 0, fs_hz = 0, gravity_mps2 = 9.80665;
-  ident::Sos sos;
+  signal::Sos sos;
   std::optional<std::vector<double>> wheel_angle_rad;  // over the segment, when the record has it
   double rotation_hz = 0;                              // rpm / 60 (0: not spinning)
   std::vector<std::size_t> mask;                       // samples the residual uses (fitted blocks)

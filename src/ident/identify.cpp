@@ -7,8 +7,8 @@
 
 #include "common/format.hpp"
 #include "common/input_error.hpp"
-#include "ident/butterworth.hpp"
-#include "ident/hilbert.hpp"
+#include "signal/butterworth.hpp"
+#include "signal/hilbert.hpp"
 
 namespace pfw::ident {
 namespace {
@@ -59,8 +59,8 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
   // Step 1: zero-phase Butterworth over the whole record (filtering the whole
   // record, not just the window, keeps the filter's edge effects away from
   // the impact and the window's start).
-  const Sos sos = butter_lowpass(opt.filter_order, opt.cutoff_hz, res.fs_hz);
-  const auto filtered = sosfiltfilt(sos, rec.accel_mps2);
+  const signal::Sos sos = signal::butter_lowpass(opt.filter_order, opt.cutoff_hz, res.fs_hz);
+  const auto filtered = signal::sosfiltfilt(sos, rec.accel_mps2);
   res.impact = detect_impact(rec, res.gravity_mps2, opt.impact);
   res.window_n = std::size_t(std::lround(opt.window_s * res.fs_hz));
   res.window_s = double(res.window_n) / res.fs_hz;
@@ -88,7 +88,7 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
   res.timefit = run_timefit(tin);
   if (trace) {
     trace->filtered = filtered;
-    trace->envelope = hilbert_envelope(window);
+    trace->envelope = signal::hilbert_envelope(window);
   }
   return res;
 }

@@ -21,8 +21,8 @@ std::optional<Method> parse_method(const std::string& s);
 struct IdentOptions {
   Method method = Method::pia;  // pia by default: comparable with the thesis's tables
   double window_s = 2.0;        // the thesis analysed ~2 s after impact for iRings (brief)
-  int filter_order = kDefaultOrder;
-  double cutoff_hz = kDefaultCutoffHz;
+  int filter_order = signal::kDefaultOrder;
+  double cutoff_hz = signal::kDefaultCutoffHz;
   std::optional<double> mass_kg;  // overrides the record's mass_kg
   // Used where the record has no gravity_mps2: standard gravity (the rig is on Earth).
   double default_gravity_mps2 = 9.80665;

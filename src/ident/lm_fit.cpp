@@ -115,13 +115,13 @@ FitResult lm_fit(const ResidualModel& model, Eigen::VectorXd p0, const LmOptions
   return res;
 }
 
-FilteredSegmentModel::FilteredSegmentModel(Sos sos, std::vector<double> raw_segment)
-    : sos_(std::move(sos)), target_(sosfiltfilt(sos_, raw_segment)) {}
+FilteredSegmentModel::FilteredSegmentModel(signal::Sos sos, std::vector<double> raw_segment)
+    : sos_(std::move(sos)), target_(signal::sosfiltfilt(sos_, raw_segment)) {}
 
 void FilteredSegmentModel::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
   std::vector<double> s;
   signal(p, s);
-  const auto f = sosfiltfilt(sos_, s);
+  const auto f = signal::sosfiltfilt(sos_, s);
   r.resize(Eigen::Index(f.size()));
   for (std::size_t i = 0; i < f.size(); ++i) r[Eigen::Index(i)] = f[i] - target_[i];
 }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ident/butterworth.hpp"
+#include "signal/butterworth.hpp"
 
 namespace pfw::ident {
 
@@ -58,16 +58,16 @@ FitResult lm_fit(const ResidualModel& model, Eigen::VectorXd p0, const LmOptions
 // (filtfilt is linear: residual = filtfilt(model - data)).
 class FilteredSegmentModel : public ResidualModel {
 public:
-  FilteredSegmentModel(Sos sos, std::vector<double> raw_segment);
+  FilteredSegmentModel(signal::Sos sos, std::vector<double> raw_segment);
   Eigen::Index num_residuals() const override { return Eigen::Index(target_.size()); }
   void residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const override;
   // The unfiltered model over the segment (same length as the raw segment).
   virtual void signal(const Eigen::VectorXd& p, std::vector<double>& out) const = 0;
   const std::vector<double>& filtered_target() const { return target_; }
-  const Sos& sos() const { return sos_; }
+  const signal::Sos& sos() const { return sos_; }
 
 private:
-  Sos sos_;
+  signal::Sos sos_;
   std::vector<double> target_;  // filtfilt(raw segment)
 };
 

@@ -27,7 +27,7 @@ double lsdof_drop_accel(double t_s, double fn_hz, double zeta, double amplitude,
   return amplitude * std::exp(-zeta * wn * t_s) * std::cos(wd * t_s + phase_rad) + offset;
 }
 
-LsdofDropModel::LsdofDropModel(Sos sos, std::vector<double> raw_segment, std::size_t n_pre, double pre_level_mps2,
+LsdofDropModel::LsdofDropModel(signal::Sos sos, std::vector<double> raw_segment, std::size_t n_pre, double pre_level_mps2,
                                double dt_s, double fs_hz)
     : FilteredSegmentModel(std::move(sos), raw_segment),
       n_(raw_segment.size()), n_pre_(n_pre), pre_level_(pre_level_mps2), dt_(dt_s), fs_(fs_hz) {}

@@ -36,7 +36,7 @@ class LsdofDropModel : public FilteredSegmentModel {
 public:
   // raw_segment: the record from n_pre samples before impact to the end of
   // the window; pre_level: the free-fall plateau (about -g) read off the record.
-  LsdofDropModel(Sos sos, std::vector<double> raw_segment, std::size_t n_pre, double pre_level_mps2,
+  LsdofDropModel(signal::Sos sos, std::vector<double> raw_segment, std::size_t n_pre, double pre_level_mps2,
                  double dt_s, double fs_hz);
   // The LSDOF drop response's parameters, as every model of it names them
   // (timefit here, the diagnosis's baseline).

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ident/hilbert.hpp"
+#include "signal/hilbert.hpp"
 #include "ident/models.hpp"
-#include "ident/spectrum.hpp"
+#include "signal/spectrum.hpp"
 
 namespace pfw::ident {
 
@@ -51,13 +51,13 @@ EnvelopeFit fit_envelope(const std::vector<double>& env, double dt_s) {
 PiaResult run_pia(const std::vector<double>& window, double fs_hz, double mass_kg) {
   PiaResult res;
   // Step 2: Hilbert envelope of the filtered window.
-  const auto env = hilbert_envelope(window);
+  const auto env = signal::hilbert_envelope(window);
   // Step 3: A exp(-alpha t).
   res.envelope = fit_envelope(env, 1.0 / fs_hz);
   // Step 4: omega_d = the highest spectral peak of the window. Bins below one
   // cycle per window are left out: the window cannot resolve them.
   const double window_s = double(window.size()) / fs_hz;
-  const Peak pk = highest_peak(amplitude_spectrum(window, fs_hz), 1.0 / window_s);
+  const signal::Peak pk = signal::highest_peak(signal::amplitude_spectrum(window, fs_hz), 1.0 / window_s);
   // Step 5: zeta, wn, k, c.
   res.params = lsdof_from_fd_alpha(pk.f_hz, res.envelope.alpha_per_s, mass_kg);
   res.tau_s = 1.0 / res.envelope.alpha_per_s;

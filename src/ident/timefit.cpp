@@ -36,12 +36,12 @@ Start grid_start(const LsdofDropModel& m) {
   const auto& target = m.filtered_target();
   std::vector<double> pre(n, 0.0);
   for (std::size_t i = 0; i < n0; ++i) pre[i] = m.pre_level();
-  const auto pre_f = sosfiltfilt(m.sos(), pre);
+  const auto pre_f = signal::sosfiltfilt(m.sos(), pre);
   Eigen::VectorXd y(static_cast<Eigen::Index>(n));
   for (std::size_t i = 0; i < n; ++i) y[Eigen::Index(i)] = target[i] - pre_f[i];
   std::vector<double> one(n, 0.0);
   for (std::size_t i = n0; i < n; ++i) one[i] = 1.0;
-  const auto one_f = sosfiltfilt(m.sos(), one);
+  const auto one_f = signal::sosfiltfilt(m.sos(), one);
   const double fmax = std::min(40.0, 0.45 * 1.0 / m.dt());
   Start best;
   const double zetas[] = {0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95};
@@ -57,7 +57,7 @@ Start grid_start(const LsdofDropModel& m) {
         bc[i] = e * std::cos(wd * t);
         bs[i] = e * std::sin(wd * t);
       }
-      const auto fc = sosfiltfilt(m.sos(), bc), fs = sosfiltfilt(m.sos(), bs);
+      const auto fc = signal::sosfiltfilt(m.sos(), bc), fs = signal::sosfiltfilt(m.sos(), bs);
       Eigen::MatrixXd X(static_cast<Eigen::Index>(n), 3);
       for (std::size_t i = 0; i < n; ++i) {
         X(Eigen::Index(i), 0) = fc[i];

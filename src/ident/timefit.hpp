@@ -3,7 +3,7 @@
 // time domain, with uncertainties from the fit covariance.
 #include <vector>
 
-#include "ident/butterworth.hpp"
+#include "signal/butterworth.hpp"
 #include "ident/lm_fit.hpp"
 #include "ident/lsdof.hpp"
 
@@ -16,7 +16,7 @@ struct TimefitInput {
   double fall_level_mps2 = 0;   // the free-fall plateau
   std::size_t window_n = 0;     // samples in the analysis window
   double fs_hz = 0;
-  Sos sos;
+  signal::Sos sos;
   double mass_kg = 0;
 };
 

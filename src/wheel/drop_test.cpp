@@ -63,7 +63,7 @@ DropTest::DropTest(const WheelRunConfig& cfg)
   const double fs_dem = 1.0 / model_.time_step.step_s;
   if (!(cfg.drop.anti_alias_cutoff_hz < 0.5 * cfg.drop.sample_rate_hz))
     throw std::invalid_argument("wheel_test.anti_alias_cutoff_hz must be below the Nyquist frequency of the samples");
-  aa_ = ident::butter_lowpass(cfg.drop.anti_alias_order, cfg.drop.anti_alias_cutoff_hz, fs_dem);
+  aa_ = signal::butter_lowpass(cfg.drop.anti_alias_order, cfg.drop.anti_alias_cutoff_hz, fs_dem);
   const std::size_t channels = 5 + cfg.drop.radius_probe_angles_deg.size();
   aa_state_.assign(channels, std::vector<double>(2 * aa_.size(), 0.0));
   sample_sensors();
@@ -210,10 +210,10 @@ void DropTest::sample_sensors() {
   std::vector<double> filtered(raw.size());
   for (std::size_t c = 0; c < raw.size(); ++c) {
     if (samples_.empty()) {  // start at a steady input equal to the first value
-      aa_state_[c] = ident::sos_unit_step_states(aa_);
+      aa_state_[c] = signal::sos_unit_step_states(aa_);
       for (double& v : aa_state_[c]) v *= raw[c];
     }
-    filtered[c] = ident::sosfilt_sample(aa_, raw[c], aa_state_[c]);
+    filtered[c] = signal::sosfilt_sample(aa_, raw[c], aa_state_[c]);
   }
   if (model_.sim->steps_done() % model_.steps_per_sample != 0) return;
   SensorSample s;

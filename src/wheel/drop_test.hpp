@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "ident/butterworth.hpp"
+#include "signal/butterworth.hpp"
 #include "rig/rig.hpp"
 #include "wheel/wheel_model.hpp"
 
@@ -104,7 +104,7 @@ private:
   std::int64_t window_count_ = 0;
   double window_start_s_ = 0;
   // Sensors: one causal anti-alias filter state per filtered channel.
-  ident::Sos aa_;
+  signal::Sos aa_;
   std::vector<std::vector<double>> aa_state_;  // per channel: 2 values per section
   std::vector<SensorSample> samples_;
   double accel_arm_mps2_ = 0, accel_record_mps2_ = 0, accel_centre_mps2_ = 0;  // over the last DEM step

@@ -8,10 +8,10 @@
 #include <fstream>
 #include <string>
 
-#include "ident/butterworth.hpp"
-#include "ident/hilbert.hpp"
+#include "signal/butterworth.hpp"
+#include "signal/hilbert.hpp"
 #include "ident/identify.hpp"
-#include "ident/spectrum.hpp"
+#include "signal/spectrum.hpp"
 #include "synthetic_drop.hpp"
 
 using namespace pfw;
@@ -52,14 +52,14 @@ int main(int argc, char** argv) {
     write_column(dir + "/envelope.csv", "envelope_mps2", tr.envelope);
     const std::vector<double> window(tr.filtered.begin() + std::ptrdiff_t(res.impact.index),
                                      tr.filtered.begin() + std::ptrdiff_t(res.impact.index + res.window_n));
-    const auto sp = ident::amplitude_spectrum(window, res.fs_hz);
+    const auto sp = signal::amplitude_spectrum(window, res.fs_hz);
     write_column(dir + "/spectrum.csv", "f_hz,amplitude", sp.f_hz, &sp.amplitude);
     std::FILE* f = std::fopen((dir + "/info.json").c_str(), "w");
     if (!f) return 1;
     std::fprintf(f,
                  "{\"impact_index\": %zu, \"window_n\": %zu, \"fs_hz\": %.17g, \"order\": %d, \"cutoff_hz\": %.17g, "
                  "\"fd_hz\": %.17g}\n",
-                 res.impact.index, res.window_n, res.fs_hz, ident::kDefaultOrder, ident::kDefaultCutoffHz,
+                 res.impact.index, res.window_n, res.fs_hz, signal::kDefaultOrder, signal::kDefaultCutoffHz,
                  res.pia.params.fd_hz);
     std::fclose(f);
     return 0;

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
         }
         wtz = std::max(wtz, ez);
         wtf = std::max(wtf, ef);
-        if (z <= 0.3 && fn * (1 + z) < ident::kDefaultCutoffHz) {
+        if (z <= 0.3 && fn * (1 + z) < signal::kDefaultCutoffHz) {
           const double fd = fn * std::sqrt(1 - z * z);
           const double pz = std::abs(r.pia.params.zeta / z - 1), pf = std::abs(r.pia.params.fd_hz / fd - 1);
           ++n_pia;

@@ -29,7 +29,7 @@ ident::IdentResult run(double fn, double z, unsigned seed) {
 // the low-pass's pass band (below its 28 Hz cutoff). Above it the filter
 // removes the upper half of the mode's peak and the envelope decays at the
 // filter's rate, not the wheel's (PiaBias.FilterEdge documents it).
-bool in_pia_domain(double fn, double z) { return z <= 0.3 && fn * (1 + z) < ident::kDefaultCutoffHz; }
+bool in_pia_domain(double fn, double z) { return z <= 0.3 && fn * (1 + z) < signal::kDefaultCutoffHz; }
 }  // namespace
 
 TEST(Certified, TimefitRecoversZetaAndFnOverTheGrid) {

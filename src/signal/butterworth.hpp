@@ -4,7 +4,7 @@
 #include <complex>
 #include <vector>
 
-namespace pfw::ident {
+namespace pfw::signal {
 
 // One biquad, a0 = 1: y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2.
 struct Biquad {
@@ -51,4 +51,4 @@ std::vector<double> sos_unit_step_states(const Sos& sos);
 std::vector<double> sosfiltfilt(const Sos& sos, const std::vector<double>& x);
 int sosfiltfilt_padlen(const Sos& sos);
 
-}  // namespace pfw::ident
+}  // namespace pfw::signal

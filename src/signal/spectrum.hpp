@@ -2,7 +2,7 @@
 // Amplitude spectrum of a window and its highest peak: the PIA's omega_d.
 #include <vector>
 
-namespace pfw::ident {
+namespace pfw::signal {
 
 struct Spectrum {
   std::vector<double> f_hz;       // 0 .. fs/2 on the padded grid
@@ -34,4 +34,4 @@ struct Peak {
 // padding its bias is a small fraction of a bin).
 Peak highest_peak(const Spectrum& s, double f_min_hz);
 
-}  // namespace pfw::ident
+}  // namespace pfw::signal

@@ -1,11 +1,11 @@
-#include "ident/spectrum.hpp"
+#include "signal/spectrum.hpp"
 
 #include <cmath>
 #include <complex>
 #include <stdexcept>
 #include <unsupported/Eigen/FFT>
 
-namespace pfw::ident {
+namespace pfw::signal {
 
 Spectrum amplitude_spectrum(const std::vector<double>& x, double fs_hz, int pad_factor) {
   const std::size_t n = x.size();
@@ -48,4 +48,4 @@ Peak highest_peak(const Spectrum& s, double f_min_hz) {
   return p;
 }
 
-}  // namespace pfw::ident
+}  // namespace pfw::signal

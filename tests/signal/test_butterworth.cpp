@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "ident/butterworth.hpp"
+#include "signal/butterworth.hpp"
 
-using namespace pfw::ident;
+using namespace pfw::signal;
 
 TEST(Butterworth, MagnitudeMatchesAnalytic) {
   for (int order : {1, 2, 3, 5, 8, 12}) {

@@ -5,7 +5,7 @@
 #include <complex>
 #include <vector>
 
-namespace pfw::ident {
+namespace pfw::signal {
 
 // x + i H{x}: FFT of length N = x.size() (no padding), keep DC and (N even)
 // Nyquist, double the positive frequencies, zero the negative ones, inverse FFT.
@@ -16,4 +16,4 @@ std::vector<std::complex<double>> analytic_signal(const std::vector<double>& x);
 // |analytic_signal(x)|.
 std::vector<double> hilbert_envelope(const std::vector<double>& x);
 
-}  // namespace pfw::ident
+}  // namespace pfw::signal

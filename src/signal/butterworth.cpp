@@ -1,11 +1,11 @@
-#include "ident/butterworth.hpp"
+#include "signal/butterworth.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-namespace pfw::ident {
+namespace pfw::signal {
 
 Sos butter_lowpass(int order, double cutoff_hz, double fs_hz) {
   if (order < 1 || order > 20) throw std::invalid_argument("Butterworth order must be 1..20");
@@ -126,4 +126,4 @@ std::vector<double> sosfiltfilt(const Sos& sos, const std::vector<double>& x) {
   return std::vector<double>(e.begin() + std::ptrdiff_t(pad), e.begin() + std::ptrdiff_t(pad + n));
 }
 
-}  // namespace pfw::ident
+}  // namespace pfw::signal

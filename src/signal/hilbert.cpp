@@ -1,8 +1,8 @@
-#include "ident/hilbert.hpp"
+#include "signal/hilbert.hpp"
 
 #include <unsupported/Eigen/FFT>
 
-namespace pfw::ident {
+namespace pfw::signal {
 
 std::vector<std::complex<double>> analytic_signal(const std::vector<double>& x) {
   const std::size_t n = x.size();
@@ -26,4 +26,4 @@ std::vector<double> hilbert_envelope(const std::vector<double>& x) {
   return e;
 }
 
-}  // namespace pfw::ident
+}  // namespace pfw::signal
