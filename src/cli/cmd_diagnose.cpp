@@ -176,9 +176,7 @@ int identify_model(const std::vector<std::string>& records, const std::string& m
   opt.ident.method = ident::Method::timefit;
   opt.validate();
   if (model != "lsdof" && !diagnose::is_candidate(model))
-    throw InputError("", "--model", model,
-                     "must be lsdof, rotation_locked, stiffness_nonlinearity, dry_friction, contact_loss or "
-                     "second_mode");
+    throw InputError("", "--model", model, "must be " + diagnose::model_names_text());
   std::vector<std::pair<std::string, diagnose::ModelFit>> fits;
   for (const auto& path : records) {
     const auto rec = io::read_record_any(path);

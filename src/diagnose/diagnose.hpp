@@ -1,5 +1,5 @@
 #pragma once
-// The diagnosis stage (issue 5): what the LSDOF model of the identification
+// The diagnosis stage: what the LSDOF model of the identification
 // stage misses in a drop record, which physical effect of a catalogue explains
 // it, the extended model with that effect, and the gain in held-out error.
 //
@@ -19,10 +19,12 @@
 
 namespace pfw::diagnose {
 
-// The catalogue, in the order it is reported.
-inline const char* const kCandidates[] = {"rotation_locked", "stiffness_nonlinearity", "dry_friction", "contact_loss",
-                                          "second_mode"};
+// The catalogue's candidate names, in the order they are reported
+// (src/diagnose/catalogue.cpp).
+const std::vector<std::string>& candidate_names();
 bool is_candidate(const std::string& name);
+// The names fit_model takes, for messages: "lsdof, rotation_locked, ... or second_mode".
+std::string model_names_text();
 
 struct DiagnoseOptions {
   ident::IdentOptions ident;  // window, filter, mass: as `pfwheel identify`
@@ -74,8 +76,9 @@ struct ModelFit {
   // Signature statistic: a physical reading of the effect (units in the name).
   std::string signature_name;
   double signature_value = 0;
-  // rotation_locked: fitted-block SSE of each order tried (1..), for pooling.
-  std::vector<double> order_sse_fit, order_sse_heldout;
+  // A candidate with variants (rotation_locked: one per order, 1..): the
+  // fitted-block and held-out SSE of each, for pooling.
+  std::vector<double> variant_sse_fit, variant_sse_heldout;
 };
 
 struct CandidateVerdict {
@@ -96,7 +99,7 @@ struct RecordDiagnosis {
   ident::IdentResult ident;
   double noise_floor_mps2 = 0;  // filtered record's rms over the free fall's steady part
   ModelFit baseline;
-  std::vector<ModelFit> candidates;  // kCandidates order
+  std::vector<ModelFit> candidates;  // candidate_names() order
 };
 
 struct Diagnosis {
@@ -104,7 +107,7 @@ struct Diagnosis {
   bool pooled = false;
   std::string condition;  // "rpm=131 fill_pct=90" when pooled
   ResidualStats baseline_pooled;
-  std::vector<CandidateVerdict> verdicts;  // kCandidates order
+  std::vector<CandidateVerdict> verdicts;  // candidate_names() order
   std::vector<std::string> significant_causes;  // significant and explaining, by increasing delta AICc
   std::string named_cause;  // first of those, "none" or "unexplained"
   double gain = 0;          // of the named cause (0 for none / unexplained)
@@ -118,13 +121,5 @@ Diagnosis diagnose(const std::vector<ident::Record>& records, const DiagnoseOpti
 // One extended model on its own (`pfwheel identify --model NAME`): fitted to
 // the whole window (no held-out blocks). name: a candidate or "lsdof".
 ModelFit fit_model(const ident::Record& record, const std::string& name, const DiagnoseOptions& opt);
-
-// Statistics used by the decision (exposed for the tests).
-double chi2_sf(double x, double dof);  // upper tail of the chi-square distribution
-struct LjungBox {
-  double q = 0, p = 1;
-  int lags = 0;
-};
-LjungBox ljung_box(const std::vector<double>& x, int lags);
 
 }  // namespace pfw::diagnose

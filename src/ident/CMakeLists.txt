@@ -1,5 +1,5 @@
 # Identification stage: record I/O (CSV), the thesis's PIA, timefit, batch
 # statistics. Physics-side library: no HDF5 here (that lives in src/io).
 add_library(pfw_ident STATIC
-  record.cpp lm_fit.cpp models.cpp impact.cpp lsdof.cpp pia.cpp timefit.cpp stats.cpp identify.cpp)
+  record.cpp lm_fit.cpp models.cpp varpro.cpp impact.cpp lsdof.cpp pia.cpp timefit.cpp stats.cpp identify.cpp)
 target_link_libraries(pfw_ident PUBLIC pfw_signal pfw_common Eigen3::Eigen)

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
+
+#include "common/units.hpp"
 
 namespace pfw::ident {
 
@@ -54,7 +57,7 @@ double normal_quantile(double p) {
   }
   // One Halley step on Phi(x) - p (Acklam's suggested refinement).
   const double e = normal_cdf(x) - p;
-  const double u = e * std::sqrt(2 * std::numbers::pi) * std::exp(x * x / 2);
+  const double u = e * std::sqrt(units::kTwoPi) * std::exp(x * x / 2);
   return x - u / (1 + x * u / 2);
 }
 
@@ -121,7 +124,7 @@ ShapiroWilk shapiro_wilk(std::vector<double> x) {
   ShapiroWilk res;
   res.w = std::min(1.0, num * num / den);
   if (n == 3) {
-    const double pi6 = 6.0 / std::numbers::pi, stqr = std::numbers::pi / 3.0;  // asin(sqrt(3/4))
+    const double pi6 = 6.0 / units::kPi, stqr = units::kPi / 3.0;  // asin(sqrt(3/4))
     res.p = std::max(0.0, pi6 * (std::asin(std::sqrt(res.w)) - stqr));
     return res;
   }
@@ -143,6 +146,71 @@ ShapiroWilk shapiro_wilk(std::vector<double> x) {
   }
   res.p = 1.0 - normal_cdf((y - mu) / s);
   return res;
+}
+
+namespace {
+// Regularised upper incomplete gamma Q(a, x) (series below a + 1, Lentz's
+// continued fraction above; Numerical Recipes 3rd ed., Sec. 6.2).
+double gamma_q(double a, double x) {
+  if (x <= 0) return 1.0;
+  const double lg = std::lgamma(a);
+  if (x < a + 1) {
+    double sum = 1.0 / a, del = sum, ap = a;
+    for (int n = 0; n < 1000; ++n) {
+      ap += 1;
+      del *= x / ap;
+      sum += del;
+      if (std::abs(del) < std::abs(sum) * 1e-15) break;
+    }
+    return std::max(0.0, 1.0 - sum * std::exp(-x + a * std::log(x) - lg));
+  }
+  const double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1) < 1e-15) break;
+  }
+  return std::exp(-x + a * std::log(x) - lg) * h;
+}
+}  // namespace
+
+double chi2_sf(double x, double dof) { return x <= 0 ? 1.0 : gamma_q(0.5 * dof, 0.5 * x); }
+
+LjungBox ljung_box(const std::vector<double>& x, int lags) {
+  LjungBox lb;
+  const std::size_t n = x.size();
+  lb.lags = std::min(lags, int(n) - 2);
+  if (lb.lags < 1) return lb;
+  double m = 0;
+  for (double v : x) m += v;
+  m /= double(n);
+  double c0 = 0;
+  for (double v : x) c0 += (v - m) * (v - m);
+  if (!(c0 > 0)) return lb;
+  double q = 0;
+  for (int k = 1; k <= lb.lags; ++k) {
+    double ck = 0;
+    for (std::size_t i = std::size_t(k); i < n; ++i) ck += (x[i] - m) * (x[i - std::size_t(k)] - m);
+    const double r = ck / c0;
+    q += r * r / double(n - std::size_t(k));
+  }
+  lb.q = double(n) * double(n + 2) * q;
+  lb.p = chi2_sf(lb.q, lb.lags);
+  return lb;
+}
+
+double aicc(double sse, int n, double n_eff, int k) {
+  const double ms = std::max(sse / double(n), std::numeric_limits<double>::min());
+  const double denom = std::max(1.0, n_eff - k - 1);
+  return n_eff * std::log(ms) + 2.0 * k + 2.0 * k * (k + 1) / denom;
 }
 
 }  // namespace pfw::ident

@@ -1,5 +1,6 @@
 #pragma once
-// Batch statistics over several drops of one condition.
+// Statistics: batch statistics over several drops of one condition, and the
+// tests and criteria of the diagnosis's decision.
 #include <vector>
 
 namespace pfw::ident {
@@ -25,5 +26,22 @@ ShapiroWilk shapiro_wilk(std::vector<double> x);
 // refined by one Halley step to ~1e-15).
 double normal_cdf(double z);
 double normal_quantile(double p);
+
+// Upper tail of the chi-square distribution with dof degrees of freedom, by
+// the regularised upper incomplete gamma function Q(dof / 2, x / 2).
+double chi2_sf(double x, double dof);
+
+// Ljung-Box portmanteau statistic of x over lags 1..lags (fewer for a short
+// series) and its chi-square p-value: small p, x is not white.
+struct LjungBox {
+  double q = 0, p = 1;
+  int lags = 0;
+};
+LjungBox ljung_box(const std::vector<double>& x, int lags);
+
+// Akaike's information criterion with the small-sample correction for a
+// least-squares fit of k parameters: sse over n residuals of which n_eff are
+// independent (a filtered residual's neighbours are correlated).
+double aicc(double sse, int n, double n_eff, int k);
 
 }  // namespace pfw::ident

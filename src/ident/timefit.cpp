@@ -2,9 +2,10 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 
+#include "common/units.hpp"
 #include "ident/models.hpp"
+#include "ident/varpro.hpp"
 
 namespace pfw::ident {
 namespace {
@@ -28,17 +29,14 @@ struct Start {
 };
 
 // Grid over (fn, zeta) with the linear parameters solved exactly at each
-// point (variable projection: the filtered model is linear in B cos + C sin and
-// the offset, since filtfilt is linear). Gives LM a start in the right basin
-// over the whole 0.02-0.9 zeta and 3-25 Hz range.
+// point (variable projection, ident/varpro.hpp: the filtered model is linear
+// in B cos + C sin and the offset). Gives LM a start in the right basin over
+// the whole 0.02-0.9 zeta and 3-25 Hz range.
 Start grid_start(const LsdofDropModel& m) {
   const std::size_t n = m.size(), n0 = m.n_pre();
-  const auto& target = m.filtered_target();
   std::vector<double> pre(n, 0.0);
   for (std::size_t i = 0; i < n0; ++i) pre[i] = m.pre_level();
-  const auto pre_f = signal::sosfiltfilt(m.sos(), pre);
-  Eigen::VectorXd y(static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i) y[Eigen::Index(i)] = target[i] - pre_f[i];
+  const auto y = minus_filtered(m.sos(), m.filtered_target(), pre);
   std::vector<double> one(n, 0.0);
   for (std::size_t i = n0; i < n; ++i) one[i] = 1.0;
   const auto one_f = signal::sosfiltfilt(m.sos(), one);
@@ -47,28 +45,16 @@ Start grid_start(const LsdofDropModel& m) {
   const double zetas[] = {0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95};
   constexpr int kNf = 48;  // log grid 1-40 Hz: 8 % steps, inside every basin
   for (int jf = 0; jf < kNf; ++jf) {
-    const double fn = std::exp(std::log(1.0) + (std::log(fmax) - std::log(1.0)) * jf / (kNf - 1));
+    const double fn = log_grid_hz(fmax, jf, kNf);
     for (double z : zetas) {
-      const double wn = 2 * std::numbers::pi * fn, wd = wn * std::sqrt(1 - z * z), s = z * wn;
-      std::vector<double> bc(n, 0.0), bs(n, 0.0);
-      for (std::size_t i = n0; i < n; ++i) {
-        const double t = double(i - n0) * m.dt();
-        const double e = std::exp(-s * t);
-        bc[i] = e * std::cos(wd * t);
-        bs[i] = e * std::sin(wd * t);
-      }
+      std::vector<double> bc, bs;
+      decaying_mode_basis(fn, z, n, n0, m.dt(), bc, bs);
       const auto fc = signal::sosfiltfilt(m.sos(), bc), fs = signal::sosfiltfilt(m.sos(), bs);
-      Eigen::MatrixXd X(static_cast<Eigen::Index>(n), 3);
-      for (std::size_t i = 0; i < n; ++i) {
-        X(Eigen::Index(i), 0) = fc[i];
-        X(Eigen::Index(i), 1) = fs[i];
-        X(Eigen::Index(i), 2) = one_f[i];
-      }
-      const Eigen::Vector3d c = X.colPivHouseholderQr().solve(y);
-      const double sse = (X * c - y).squaredNorm();
-      if (sse < best.sse) {
-        best.sse = sse;
+      const Projection pr = project_filtered({&fc, &fs, &one_f}, y, {});
+      if (pr.sse < best.sse) {
+        best.sse = pr.sse;
         // B cos + C sin = A cos(wd t + phi), A = hypot(B, C), phi = atan2(-C, B)
+        const auto& c = pr.coef;
         best.p.resize(5);
         best.p << fn, z, std::hypot(c[0], c[1]), std::atan2(-c[1], c[0]), c[2];
       }
@@ -101,7 +87,7 @@ TimefitResult run_timefit(const TimefitInput& in) {
     // Shifting the impact by d samples shifts the response's time origin: the
     // start's phase moves by wd d dt and its amplitude by exp(alpha d dt).
     Eigen::VectorXd p0 = start.p;
-    const double wn = 2 * std::numbers::pi * p0[0], wd = wn * std::sqrt(1 - p0[1] * p0[1]);
+    const double wn = units::kTwoPi * p0[0], wd = wn * std::sqrt(1 - p0[1] * p0[1]);
     p0[3] += wd * d * dt;
     p0[2] *= std::exp(-p0[1] * wn * d * dt);
     const LsdofDropModel m = make_model(std::size_t(cand));
@@ -128,7 +114,7 @@ TimefitResult run_timefit(const TimefitInput& in) {
   r.offset_mps2 = p[4];
   r.offset_sigma = best.sigma[4];
   // k = m wn^2, c = 2 zeta m wn: first-order propagation of the (fn, zeta) covariance.
-  const double twopi = 2 * std::numbers::pi, wn = twopi * p[0], mass = in.mass_kg;
+  const double twopi = units::kTwoPi, wn = twopi * p[0], mass = in.mass_kg;
   const Eigen::Matrix2d C = best.covariance.topLeftCorner(2, 2);
   const Eigen::Vector2d gk(2 * mass * wn * twopi, 0.0), gc(2 * p[1] * mass * twopi, 2 * mass * wn);
   r.k_sigma = std::sqrt(std::max(0.0, double(gk.transpose() * C * gk)));

@@ -1,4 +1,4 @@
-// Tests of the diagnosis stage: statistics, the independent generator, and
+// Tests of the diagnosis stage: the catalogue, the independent generator, and
 // hidden effects that the diagnosis must name (docs/diagnosis.md).
 #include <gtest/gtest.h>
 
@@ -7,8 +7,10 @@
 #include <random>
 
 #include "common/input_error.hpp"
+#include "diagnose/candidate.hpp"
 #include "diagnose/diagnose.hpp"
 #include "diagnose/models.hpp"
+#include "diagnose/segment.hpp"
 #include "synthetic_drop.hpp"
 #include "synthetic_effects.hpp"
 
@@ -16,29 +18,51 @@ using namespace pfw;
 
 namespace {
 
-// ---- statistics ----
+// ---- the catalogue ----
 
-TEST(DiagnoseStats, ChiSquareTailMatchesTables) {
-  // 95 % points of the chi-square distribution (Abramowitz & Stegun, Table 26.8).
-  EXPECT_NEAR(diagnose::chi2_sf(3.841459, 1), 0.05, 1e-6);
-  EXPECT_NEAR(diagnose::chi2_sf(5.991465, 2), 0.05, 1e-6);
-  EXPECT_NEAR(diagnose::chi2_sf(18.307038, 10), 0.05, 1e-6);
-  EXPECT_NEAR(diagnose::chi2_sf(2.0, 2), std::exp(-1.0), 1e-12);  // dof 2: exp(-x/2)
-  EXPECT_DOUBLE_EQ(diagnose::chi2_sf(0.0, 3), 1.0);
-}
-
-TEST(DiagnoseStats, LjungBoxSeparatesWhiteFromCorrelated) {
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0, 1);
-  std::vector<double> w(200), ar(200);
-  double prev = 0;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    w[i] = n(rng);
-    prev = 0.7 * prev + n(rng);
-    ar[i] = prev;
+// The table lists each candidate once, under a unique name, in the order
+// docs/diagnosis.md reports them; each candidate's declared extra parameters
+// (the likelihood-ratio test's degrees of freedom) are its model's parameters
+// beyond the baseline's, for every variant, and each model's box and scales
+// have one entry per parameter.
+TEST(Catalogue, ListsEachCandidateOnceWithItsParameters) {
+  const auto& table = diagnose::catalogue();
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    ASSERT_NE(table[i], nullptr);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(table[i], table[j]) << "listed twice: " << table[i]->name();
+    names.push_back(table[i]->name());
+    EXPECT_EQ(diagnose::find_candidate(names.back()), table[i]);
   }
-  EXPECT_GT(diagnose::ljung_box(w, 10).p, 0.01);
-  EXPECT_LT(diagnose::ljung_box(ar, 10).p, 1e-10);
+  EXPECT_EQ(names, (std::vector<std::string>{"rotation_locked", "stiffness_nonlinearity", "dry_friction",
+                                             "contact_loss", "second_mode"}));
+  EXPECT_EQ(diagnose::candidate_names(), names);
+  EXPECT_EQ(diagnose::find_candidate("lsdof"), nullptr);
+
+  // A spinning wheel, so that every candidate applies.
+  const diagnose::DiagnoseOptions opt;
+  const auto rec = test::make_effect_drop(test::draw(test::Effect::rotation_locked, 1)).record;
+  const auto pr = diagnose::prepare(rec, opt, true);
+  diagnose::Fitted base;
+  const auto& t = pr.ident.timefit;
+  base.p.resize(5);
+  base.p << t.params.fn_hz, t.params.zeta, t.amplitude_mps2, t.phase_rad, t.offset_mps2;
+  const diagnose::CandidateInput in{pr.seg, base, pr.ident, opt};
+  const diagnose::LsdofModel baseline(pr.seg);
+  for (const auto* c : table) {
+    ASSERT_EQ(c->not_applicable(in), "") << c->name();
+    EXPECT_GE(c->params_outside_model(), 0) << c->name();
+    for (int v = 0; v < std::max(1, c->num_variants(in)); ++v) {
+      const auto m = c->model(pr.seg, in, v);
+      const Eigen::Index k = m->num_params();
+      EXPECT_EQ(c->extra_params(), k - baseline.num_params() + c->params_outside_model())
+          << c->name() << " variant " << v;
+      EXPECT_EQ(m->lower_bounds().size(), k) << c->name();
+      EXPECT_EQ(m->upper_bounds().size(), k) << c->name();
+      EXPECT_EQ(m->typical_scale().size(), k) << c->name();
+      for (const auto& p0 : c->starts(pr.seg, in, v)) EXPECT_EQ(p0.size(), k) << c->name();
+    }
+  }
 }
 
 // A parameter held by HeldParams stays at its value; the others are fitted.
@@ -109,7 +133,7 @@ TEST(DiagnoseGenerator, EffectsShowTheirOwnPhysics) {
 // ---- hidden effects ----
 
 // Default suite: 6 seeded draws per effect (seeds 1-6), 12 clean records
-// (~60 s on one core). The 95 % claim itself rests on the long sweep
+// (docs/diagnosis.md gives its run time). The 95 % claim itself rests on the long sweep
 // (pfw_diagnose_tool sweep, label long, docs/diagnosis.md); here 5 of 6 must
 // be named right: a true rate of 95 % passes that with probability 0.97, and
 // 6 of 6 alone bounds the rate below only by 61 % (one-sided 95 %,
@@ -201,8 +225,8 @@ double param(const diagnose::ModelFit& f, const std::string& name) {
   return NAN;
 }
 
-// The draws behind the misses of the long sweep at 314bfc4 (docs/diagnosis.md,
-// "Failure causes"): the impact sample timefit chooses with the LSDOF model is
+// The draws behind the former misses of the long sweep (docs/diagnosis.md,
+// "What the former misses were"): the impact sample timefit chooses with the LSDOF model is
 // several samples off on these records, and the extended model must find the
 // true one (the first sample of the response in the generator) on its own.
 long true_impact(const test::EffectSpec& s) { return long(std::ceil(test::impact_time(s) * s.fs_hz)); }

@@ -1,4 +1,4 @@
-# Tests of the identification stage (issue 4).
+# Tests of the identification stage.
 add_executable(pfw_ident_tests test_certified.cpp test_record.cpp test_signal.cpp test_stats.cpp)
 target_include_directories(pfw_ident_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pfw_ident_tests PRIVATE pfw_ident GTest::gtest_main)

@@ -1,7 +1,10 @@
-// Batch statistics and the Shapiro-Wilk test (Royston 1995, AS R94).
+// Batch statistics, the Shapiro-Wilk test (Royston 1995, AS R94), and the
+// chi-square tail and Ljung-Box test of the diagnosis.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "ident/stats.hpp"
 
@@ -56,4 +59,27 @@ TEST(Stats, ShapiroWilkAnalyticN3) {
 TEST(Stats, ShapiroWilkRejectsBadInput) {
   EXPECT_THROW(shapiro_wilk({1.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(shapiro_wilk({2.0, 2.0, 2.0, 2.0}), std::invalid_argument);
+}
+
+TEST(Stats, ChiSquareTailMatchesTables) {
+  // 95 % points of the chi-square distribution (Abramowitz & Stegun, Table 26.8).
+  EXPECT_NEAR(chi2_sf(3.841459, 1), 0.05, 1e-6);
+  EXPECT_NEAR(chi2_sf(5.991465, 2), 0.05, 1e-6);
+  EXPECT_NEAR(chi2_sf(18.307038, 10), 0.05, 1e-6);
+  EXPECT_NEAR(chi2_sf(2.0, 2), std::exp(-1.0), 1e-12);  // dof 2: exp(-x/2)
+  EXPECT_DOUBLE_EQ(chi2_sf(0.0, 3), 1.0);
+}
+
+TEST(Stats, LjungBoxSeparatesWhiteFromCorrelated) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0, 1);
+  std::vector<double> w(200), ar(200);
+  double prev = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    w[i] = n(rng);
+    prev = 0.7 * prev + n(rng);
+    ar[i] = prev;
+  }
+  EXPECT_GT(ljung_box(w, 10).p, 0.01);
+  EXPECT_LT(ljung_box(ar, 10).p, 1e-10);
 }
