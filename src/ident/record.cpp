@@ -3,11 +3,11 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 
 #include "common/atomic_file.hpp"
 #include "common/input_error.hpp"
+#include "common/units.hpp"
 
 namespace pfw::ident {
 namespace {
@@ -163,7 +163,7 @@ void validate_record(const Record& r) {
   if (r.wheel_angle_rad) {
     for (std::size_t i = 0; i < n; ++i) {
       const double w = (*r.wheel_angle_rad)[i];
-      if (w < 0.0 || w >= 2.0 * std::numbers::pi)
+      if (w < 0.0 || w >= units::kTwoPi)
         throw InputError(name, r.where(i), fmt(w), "wheel_angle_rad must lie in [0, 2 pi)");
     }
   }

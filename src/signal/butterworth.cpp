@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
+
+#include "common/units.hpp"
 
 namespace pfw::signal {
 
@@ -11,13 +12,12 @@ Sos butter_lowpass(int order, double cutoff_hz, double fs_hz) {
   if (order < 1 || order > 20) throw std::invalid_argument("Butterworth order must be 1..20");
   if (!(fs_hz > 0.0) || !(cutoff_hz > 0.0) || !(cutoff_hz < 0.5 * fs_hz))
     throw std::invalid_argument("Butterworth cutoff must lie in (0, fs/2)");
-  const double pi = std::numbers::pi;
   const double k2 = 2.0 * fs_hz;
-  const double wa = k2 * std::tan(pi * cutoff_hz / fs_hz);  // prewarped analog cutoff, rad/s
+  const double wa = k2 * std::tan(units::kPi * cutoff_hz / fs_hz);  // prewarped analog cutoff, rad/s
   Sos sos;
   // Upper-half-plane poles of the normalised prototype, k = 0 .. order/2 - 1.
   for (int k = 0; k < order / 2; ++k) {
-    const double theta = pi * (2.0 * k + 1.0 + order) / (2.0 * order);
+    const double theta = units::kPi * (2.0 * k + 1.0 + order) / (2.0 * order);
     const std::complex<double> s = wa * std::polar(1.0, theta);
     const std::complex<double> z = (k2 + s) / (k2 - s);
     const double a1 = -2.0 * z.real();
@@ -34,7 +34,7 @@ Sos butter_lowpass(int order, double cutoff_hz, double fs_hz) {
 }
 
 std::complex<double> sos_response(const Sos& sos, double f_hz, double fs_hz) {
-  const std::complex<double> zi = std::polar(1.0, -2.0 * std::numbers::pi * f_hz / fs_hz);  // z^-1
+  const std::complex<double> zi = std::polar(1.0, -units::kTwoPi * f_hz / fs_hz);  // z^-1
   std::complex<double> h = 1.0;
   for (const auto& q : sos)
     h *= (q.b0 + q.b1 * zi + q.b2 * zi * zi) / (1.0 + q.a1 * zi + q.a2 * zi * zi);
@@ -42,7 +42,7 @@ std::complex<double> sos_response(const Sos& sos, double f_hz, double fs_hz) {
 }
 
 double butter_magnitude_analytic(int order, double cutoff_hz, double fs_hz, double f_hz) {
-  const double r = std::tan(std::numbers::pi * f_hz / fs_hz) / std::tan(std::numbers::pi * cutoff_hz / fs_hz);
+  const double r = std::tan(units::kPi * f_hz / fs_hz) / std::tan(units::kPi * cutoff_hz / fs_hz);
   return 1.0 / std::sqrt(1.0 + std::pow(r, 2.0 * order));
 }
 

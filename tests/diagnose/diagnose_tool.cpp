@@ -13,10 +13,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "common/units.hpp"
 #include "diagnose/diagnose.hpp"
 #include "synthetic_effects.hpp"
 
@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& r : rows) {
       test::EffectSpec s;
-      s.fn_hz = std::sqrt(r.k_kn * 1e3 / r.mass) / (2 * std::numbers::pi);
+      s.fn_hz = std::sqrt(r.k_kn * 1e3 / r.mass) / units::kTwoPi;
       s.zeta = r.zeta;
       s.mass_kg = r.mass;
       s.rpm = r.rpm;

@@ -16,12 +16,12 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <numbers>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "common/units.hpp"
 #include "../analytic/drop_disturbances.hpp"
 #include "ident/record.hpp"
 
@@ -102,12 +102,11 @@ inline void rk4(std::vector<double>& y, double h, const std::function<void(const
 
 // The response after impact, sampled at fs for after_s seconds (no noise).
 inline std::vector<double> response_after_impact(const EffectSpec& s, double t_impact, Generated& info) {
-  constexpr double kPi = std::numbers::pi;
-  const double wn = 2 * kPi * s.fn_hz, wn2 = wn * wn, c = 2 * s.zeta * wn;
+  const double wn = units::kTwoPi * s.fn_hz, wn2 = wn * wn, c = 2 * s.zeta * wn;
   const double v0 = std::sqrt(2 * s.g * s.h_m);
   const double x_td = s.g / wn2;  // touch-down height above equilibrium
   const double X0 = std::hypot(x_td, v0 / wn);
-  const double frot = s.rpm / 60.0, W = 2 * kPi * frot * s.order;
+  const double frot = units::rpm_to_hz(s.rpm), W = units::kTwoPi * frot * s.order;
   // rotation_locked: base excitation z_g = r cos(k theta + phase); the steady
   // acceleration amplitude is r W^2 |(wn^2 + i c W) / (wn^2 - W^2 + i c W)|.
   double r_profile = 0.0;
@@ -115,7 +114,7 @@ inline std::vector<double> response_after_impact(const EffectSpec& s, double t_i
     const double num = std::hypot(wn2, c * W), den = std::hypot(wn2 - W * W, c * W);
     r_profile = s.line_mps2 / (W * W * num / den);
   }
-  auto theta = [&](double t_abs) { return s.angle0_rad + 2 * kPi * frot * t_abs; };
+  auto theta = [&](double t_abs) { return s.angle0_rad + units::kTwoPi * frot * t_abs; };
   const std::size_t n = std::size_t(s.after_s * s.fs_hz);
   std::vector<double> a(n);
   constexpr int kSub = 16;
@@ -127,7 +126,7 @@ inline std::vector<double> response_after_impact(const EffectSpec& s, double t_i
     // k1, c1; m2 = mu m1 on k2, c2 riding on m1. Equilibrium at 0; at
     // touch-down k1 is unstretched (x1 = (1 + mu) g / w1^2) and k2 carries no
     // load (free fall: x2 - x1 = mu g / k2 * m1 / m1 above its static value).
-    const double mu = s.mass_ratio, w1 = wn, w2 = 2 * kPi * s.f2_hz;
+    const double mu = s.mass_ratio, w1 = wn, w2 = units::kTwoPi * s.f2_hz;
     const double k1 = w1 * w1, c1 = 2 * s.zeta * w1;        // per unit m1
     const double k2 = mu * w2 * w2, c2 = 2 * s.zeta2 * w2 * mu;  // per unit m1 (k2 / m1)
     std::vector<double> y = {(1 + mu) * s.g / k1, (1 + mu) * s.g / k1 + mu * s.g / k2, -v0, -v0};
@@ -161,7 +160,7 @@ inline std::vector<double> response_after_impact(const EffectSpec& s, double t_i
       case Effect::rotation_locked: {
         const double th = s.order * theta(t_impact + tt) + s.line_phase_rad;
         const double zg = r_profile * std::cos(th);
-        const double vg = -r_profile * s.order * 2 * kPi * frot * std::sin(th);
+        const double vg = -r_profile * s.order * units::kTwoPi * frot * std::sin(th);
         return -wn2 * (x - zg) - c * (v - vg);
       }
       case Effect::contact_loss: {
@@ -247,11 +246,10 @@ inline Generated make_effect_drop(const EffectSpec& s) {
   pfw::testing::add_drop_disturbances(r.accel_mps2, s.fs_hz, s.seed, {s.noise_sd_mps2, s.line35_mps2, s.line70_mps2});
   if (s.write_angle) {
     std::vector<double> th(n);
-    const double two_pi = 2 * std::numbers::pi;
     for (std::size_t i = 0; i < n; ++i) {
-      double v = std::fmod(s.angle0_rad + two_pi * s.rpm / 60.0 * double(i) / s.fs_hz, two_pi);
-      if (v < 0) v += two_pi;
-      if (v >= two_pi) v = 0.0;
+      double v = std::fmod(s.angle0_rad + units::rpm_to_radps(s.rpm) * double(i) / s.fs_hz, units::kTwoPi);
+      if (v < 0) v += units::kTwoPi;
+      if (v >= units::kTwoPi) v = 0.0;
       th[i] = v;
     }
     r.wheel_angle_rad = th;
@@ -282,11 +280,11 @@ struct Ranges {
 // Undamped frequencies of the two-mass system of second_mode (per unit m1:
 // K = [[k1 + k2, -k2], [-k2 / mu, k2 / mu]]).
 inline std::pair<double, double> coupled_hz(const EffectSpec& s) {
-  const double w1 = 2 * std::numbers::pi * s.fn_hz, w2 = 2 * std::numbers::pi * s.f2_hz, mu = s.mass_ratio;
+  const double w1 = units::kTwoPi * s.fn_hz, w2 = units::kTwoPi * s.f2_hz, mu = s.mass_ratio;
   const double k1 = w1 * w1, k2 = mu * w2 * w2;
   const double tr = k1 + k2 + k2 / mu, det = k1 * k2 / mu;
   const double disc = std::sqrt(tr * tr - 4 * det);
-  return {std::sqrt(0.5 * (tr - disc)) / (2 * std::numbers::pi), std::sqrt(0.5 * (tr + disc)) / (2 * std::numbers::pi)};
+  return {std::sqrt(0.5 * (tr - disc)) / units::kTwoPi, std::sqrt(0.5 * (tr + disc)) / units::kTwoPi};
 }
 
 inline EffectSpec draw(Effect e, unsigned seed) {
@@ -299,7 +297,7 @@ inline EffectSpec draw(Effect e, unsigned seed) {
   const double rpms[] = {0.0, 44.0, 87.0, 131.0};
   s.rpm = rpms[int(U(0, 4)) % 4];
   s.write_angle = U(0, 1) < 0.5;
-  s.angle0_rad = U(0, 2 * std::numbers::pi);
+  s.angle0_rad = U(0, units::kTwoPi);
   switch (e) {
     case Effect::none:
       s.fn_hz = logU(3, 12);
@@ -311,13 +309,13 @@ inline EffectSpec draw(Effect e, unsigned seed) {
       s.rpm = U(40, 135);
       // Orders whose line lies in 1.4-20 Hz (below 1.4 Hz a 2 s window holds
       // fewer than 3 periods; the PIA band ends at 25 Hz).
-      const double fr = s.rpm / 60.0;
+      const double fr = units::rpm_to_hz(s.rpm);
       std::vector<int> ok;
       for (int k = 1; k <= 4; ++k)
         if (k * fr >= 1.4 && k * fr <= 20.0) ok.push_back(k);
       s.order = ok[std::size_t(U(0, double(ok.size()))) % ok.size()];
       s.line_mps2 = U(0.5, 3.0);
-      s.line_phase_rad = U(0, 2 * std::numbers::pi);
+      s.line_phase_rad = U(0, units::kTwoPi);
       break;
     }
     case Effect::stiffness_nonlinearity:
@@ -361,7 +359,7 @@ inline EffectSpec draw(Effect e, unsigned seed) {
       s.zeta = U(0.01, 0.05);
       // Quadratic force equal to a viscous one of zeta_q 0.05-0.2 at the impact speed.
       const double v0 = std::sqrt(2 * s.g * s.h_m);
-      s.cq_per_m = 2 * U(0.05, 0.2) * 2 * std::numbers::pi * s.fn_hz / v0;
+      s.cq_per_m = 2 * U(0.05, 0.2) * units::kTwoPi * s.fn_hz / v0;
       break;
     }
   }

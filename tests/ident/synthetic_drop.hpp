@@ -17,11 +17,11 @@
 // about 0. Before impact the record holds (0) and then falls freely (-g).
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "common/units.hpp"
 #include "../analytic/drop_disturbances.hpp"
 #include "ident/record.hpp"
 
@@ -42,7 +42,7 @@ struct DropSpec {
 };
 
 inline double drop_accel_after_impact(const DropSpec& s, double t) {
-  const double wn = 2.0 * std::numbers::pi * s.fn_hz;
+  const double wn = units::kTwoPi * s.fn_hz;
   const double sg = s.zeta * wn, wd = wn * std::sqrt(1.0 - s.zeta * s.zeta);
   const double v0 = std::sqrt(2.0 * s.g * s.h_m);
   const double P = s.g / (wn * wn);

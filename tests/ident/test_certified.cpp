@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 
+#include "common/units.hpp"
 #include "ident/identify.hpp"
 #include "synthetic_drop.hpp"
 
@@ -84,12 +84,12 @@ TEST(PiaBias, HighDampingSpectralPeakAboveOmegaD) {
   const auto r = run(fn, z, 7);
   std::printf("pia at fn 5, zeta 0.9: fd %.3f Hz (true %.3f), zeta %.3f, k %.4g N/m (true %.4g); timefit fn %.3f zeta %.3f\n",
               r.pia.params.fd_hz, fd, r.pia.params.zeta, r.pia.params.k_N_per_m,
-              34.55 * std::pow(2 * std::numbers::pi * fn, 2), r.timefit.params.fn_hz, r.timefit.params.zeta);
+              34.55 * std::pow(units::kTwoPi * fn, 2), r.timefit.params.fn_hz, r.timefit.params.zeta);
   EXPECT_GT(r.pia.params.fd_hz, 1.3 * fd);  // well above: more than 30 %
   EXPECT_GT(r.pia.params.fd_hz, 3.0);
   EXPECT_LT(r.pia.params.fd_hz, 4.0);
   // k follows fd: with the PIA's alpha, k = m (wd^2 + alpha^2).
-  const double wd = 2 * std::numbers::pi * r.pia.params.fd_hz, al = r.pia.params.alpha_per_s;
+  const double wd = units::kTwoPi * r.pia.params.fd_hz, al = r.pia.params.alpha_per_s;
   EXPECT_NEAR(r.pia.params.k_N_per_m, 34.55 * (wd * wd + al * al), 1e-6 * r.pia.params.k_N_per_m);
   EXPECT_LT(r.pia.params.zeta, 0.8);  // and zeta comes out low
   // timefit is not fooled.

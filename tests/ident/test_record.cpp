@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
 
+#include "common/units.hpp"
 #include "common/input_error.hpp"
 #include "ident/identify.hpp"
 #include "ident/record.hpp"
@@ -37,7 +37,7 @@ TEST(Record, RoundTripIsExact) {
   s.zeta = 0.15;
   auto rec = test::make_drop(s);
   std::vector<double> ang;
-  for (std::size_t i = 0; i < rec.size(); ++i) ang.push_back(std::fmod(0.1 * double(i) + 1.0 / 3.0, 2 * std::numbers::pi));
+  for (std::size_t i = 0; i < rec.size(); ++i) ang.push_back(std::fmod(0.1 * double(i) + 1.0 / 3.0, units::kTwoPi));
   rec.wheel_angle_rad = ang;
   rec.metadata["note"] = "keeps = signs";
   const auto path = (std::filesystem::temp_directory_path() / "pfw_roundtrip.csv").string();

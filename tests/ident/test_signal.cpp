@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "common/units.hpp"
 #include "common/input_error.hpp"
 #include "ident/identify.hpp"
 #include "ident/lsdof.hpp"
@@ -96,7 +96,7 @@ TEST(PiaSteps, EnvelopeFitOfCleanDecay) {
 TEST(PiaSteps, LsdofRelations) {
   const double m = 34.55;
   const auto p = lsdof_from_fn_zeta(5.0, 0.3, m);
-  const double wn = 2 * std::numbers::pi * 5.0;
+  const double wn = units::kTwoPi * 5.0;
   EXPECT_NEAR(p.fd_hz, 5.0 * std::sqrt(1 - 0.09), 1e-12);
   EXPECT_NEAR(p.alpha_per_s, 0.3 * wn, 1e-12);
   EXPECT_NEAR(p.k_N_per_m, m * wn * wn, 1e-9);

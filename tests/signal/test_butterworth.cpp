@@ -2,11 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "common/units.hpp"
 #include "signal/butterworth.hpp"
 
 using namespace pfw::signal;
+using pfw::units::kTwoPi;
 
 TEST(Butterworth, MagnitudeMatchesAnalytic) {
   for (int order : {1, 2, 3, 5, 8, 12}) {
@@ -38,7 +39,7 @@ TEST(Butterworth, ZeroPhaseOnSine) {
   const double fs = 500.0, f = 10.0;
   const Sos sos = butter_lowpass(kDefaultOrder, kDefaultCutoffHz, fs);
   std::vector<double> x(2000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * f * double(i) / fs);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(kTwoPi * f * double(i) / fs);
   const auto y = sosfiltfilt(sos, x);
   // Away from the ends (0.5 s each side, many filter time constants), the
   // output is the input times |H|^2 with no shift.
@@ -46,7 +47,7 @@ TEST(Butterworth, ZeroPhaseOnSine) {
   double num = 0, den = 0;
   for (std::size_t i = 250; i < 1750; ++i) {
     EXPECT_NEAR(y[i], g2 * x[i], 1e-6);
-    const double c = std::cos(2 * std::numbers::pi * f * double(i) / fs);
+    const double c = std::cos(kTwoPi * f * double(i) / fs);
     num += y[i] * c;
     den += y[i] * x[i];
   }
@@ -58,7 +59,7 @@ TEST(Butterworth, ForwardOnlyHasPhaseShift) {
   const double fs = 500.0, f = 10.0;
   const Sos sos = butter_lowpass(kDefaultOrder, kDefaultCutoffHz, fs);
   std::vector<double> x(2000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * f * double(i) / fs);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(kTwoPi * f * double(i) / fs);
   const auto y = sosfilt(sos, x);
   double maxdiff = 0;
   for (std::size_t i = 500; i < 1500; ++i) maxdiff = std::max(maxdiff, std::abs(y[i] - x[i]));

@@ -2,22 +2,23 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "common/units.hpp"
 #include "signal/hilbert.hpp"
 #include "signal/spectrum.hpp"
 
 using namespace pfw::signal;
+using pfw::units::kTwoPi;
 
 TEST(Hilbert, EnvelopeOfPeriodicSineIsFlat) {
   // A whole number of periods: the DFT's periodic view is exact, no end effect.
   std::vector<double> x(1000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * std::cos(2 * std::numbers::pi * 10.0 * double(i) / 1000.0 + 0.3);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 3.0 * std::cos(kTwoPi * 10.0 * double(i) / 1000.0 + 0.3);
   const auto z = analytic_signal(x);
   for (std::size_t i = 0; i < x.size(); ++i) {
     EXPECT_NEAR(z[i].real(), x[i], 1e-12);
     EXPECT_NEAR(std::abs(z[i]), 3.0, 1e-12);
-    EXPECT_NEAR(z[i].imag(), 3.0 * std::sin(2 * std::numbers::pi * 10.0 * double(i) / 1000.0 + 0.3), 1e-12);
+    EXPECT_NEAR(z[i].imag(), 3.0 * std::sin(kTwoPi * 10.0 * double(i) / 1000.0 + 0.3), 1e-12);
   }
 }
 
@@ -26,7 +27,7 @@ TEST(Hilbert, OddLengthAndEndDistortionOfTransient) {
   const double s = 3.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double t = double(i) / 500.0;
-    x[i] = std::exp(-s * t) * std::cos(2 * std::numbers::pi * 8.0 * t);
+    x[i] = std::exp(-s * t) * std::cos(kTwoPi * 8.0 * t);
   }
   const auto e = hilbert_envelope(x);
   // Mid-record the envelope follows exp(-s t) to a few per cent ...
@@ -39,7 +40,7 @@ TEST(Hilbert, OddLengthAndEndDistortionOfTransient) {
 TEST(Spectrum, PeakOfSineWithInterpolation) {
   std::vector<double> x(1000);
   const double f0 = 3.987;  // off the bin grid
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * f0 * double(i) / 500.0);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(kTwoPi * f0 * double(i) / 500.0);
   const auto sp = amplitude_spectrum(x, 500.0);
   EXPECT_DOUBLE_EQ(sp.f_hz[1] - sp.f_hz[0], 500.0 / 8192.0);  // 8x padding to a power of 2
   const auto pk = highest_peak(sp, 0.5);
