@@ -61,9 +61,10 @@ double touchdown_speed(const Segment& s) { return -s.gravity_mps2 * double(s.n_p
 class ContactLoss final : public Candidate {
 public:
   std::string name() const override { return "contact_loss"; }
-  // The release level g_r; and the touch-down sample, which fixes x0 and the
-  // touch-down speed: a fitted parameter of the physics, not of the vector
-  // (the model has the baseline's count of parameters).
+  // The vector has the baseline's count (fn, zeta, v0, offset, g_r against
+  // fn, zeta, A, phi, offset); the one extra is the touch-down sample, which
+  // fixes x0 and is searched by the grid and the refinement as a parameter
+  // of the physics. Counting it keeps the test conservative.
   int extra_params() const override { return 1; }
   int params_outside_model() const override { return 1; }
   // The model fixes x0 at the touch-down, so it cannot absorb an impact
