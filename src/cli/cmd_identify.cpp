@@ -14,6 +14,7 @@
 
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
+#include "diagnose/diagnose.hpp"
 #include "ident/identify.hpp"
 #include "io/record_h5.hpp"
 
@@ -147,8 +148,8 @@ void register_identify(CLI::App& app, int& exit_code) {
   sub->add_option("--window", args->window_s, "analysis window after impact, s (default 2)");
   sub->add_flag("--json", args->json, "print one JSON object");
   sub->add_option("--model", args->model,
-                  "fit an extended model of the diagnosis stage instead (docs/diagnosis.md): lsdof, rotation_locked, "
-                  "stiffness_nonlinearity, dry_friction, contact_loss, second_mode");
+                  "fit an extended model of the diagnosis stage instead (docs/diagnosis.md): " +
+                      diagnose::model_names_text());
   sub->callback([args, &exit_code] {
     if (!args->model.empty()) {
       exit_code = identify_model(args->records, args->model, args->mass_kg, args->window_s, args->json);
