@@ -6,14 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/units.hpp"
 #include "rig/rig.hpp"
 
 namespace pfw::rig {
@@ -299,7 +300,7 @@ EnergyRun energy_run(double step_s) {
       const RigEnergy e = rig.energy();
       out.residual_j = e.kinetic_j + e.potential_j - e.motor_work_j - e.load_work_j - e.pin_work_j - e0_j;
       out.max_residual_j = std::max(out.max_residual_j, std::fabs(out.residual_j));
-      const double rpm = rig.hub().angular_velocity_radps * 60 / (2 * std::numbers::pi);
+      const double rpm = units::radps_to_rpm(rig.hub().angular_velocity_radps);
       out.min_rpm = std::min(out.min_rpm, rpm);
       out.max_rpm = std::max(out.max_rpm, rpm);
     }
@@ -348,7 +349,7 @@ TEST(RigMotor, HoldsTheSetRpmAgainstATorqueLoadWhileHeld) {
   cfg.rpm = 131;
   Rig rig(cfg, kGravity);
   const HubState start = rig.hub();
-  const double arm0 = rig.arm_angle_rad(), w_set = 131 * 2 * std::numbers::pi / 60;
+  const double arm0 = rig.arm_angle_rad(), w_set = units::rpm_to_radps(131);
   EXPECT_EQ(start.angular_velocity_radps, w_set);
   constexpr double kLoad_nm = -100;  // a rolling torque well inside the 500 N m limit
   rig.set_load({0, 0, 0}, kLoad_nm);
@@ -383,7 +384,7 @@ TEST(RigMotor, TorqueLimitLetsTheHubSlowDown) {
   RigConfig cfg;
   cfg.rpm = 131;
   Rig rig(cfg, kGravity);
-  const double w_set = 131 * 2 * std::numbers::pi / 60;
+  const double w_set = units::rpm_to_radps(131);
   constexpr double kLoad_nm = -600;  // beyond the 500 N m limit: 100 N m net
   rig.set_load({0, 0, 0}, kLoad_nm);
   for (int i = 0; i < 20000; ++i) rig.step();
@@ -417,7 +418,7 @@ TEST(RigPin, CatchingTheArmStopsItAndBooksItsEnergy) {
   EXPECT_EQ(rig.arm_angle_rad(), arm);
   EXPECT_EQ(h.velocity_mps.y, 0.0);
   EXPECT_EQ(h.centre_m.y, falling.centre_m.y);
-  EXPECT_NEAR(h.angular_velocity_radps, 44 * 2 * std::numbers::pi / 60, 1e-12);
+  EXPECT_NEAR(h.angular_velocity_radps, units::rpm_to_radps(44), 1e-12);
   // The swing's kinetic energy is I_p w^2 / 2 = m_eff |v_hub|^2 / 2 exactly.
   EXPECT_NEAR(e.pin_work_j, -swing_j, 1e-12 * swing_j);
   const double residual = e.kinetic_j + e.potential_j - e.motor_work_j - e.load_work_j - e.pin_work_j -
@@ -459,7 +460,7 @@ TEST(RigFreeFall, ReleaseGivesTheExpectedAccelerometerReading) {
   const double t_release = rig.time_s();
   double worst_ratio = 0, worst_ref = 0, worst_spin = 0;
   double first_reading = 0, last_reading = 0;
-  const double w_set = 131 * 2 * std::numbers::pi / 60;
+  const double w_set = units::rpm_to_radps(131);
   for (int i = 0; i < 30000; ++i) {  // 0.15 s: the hub is still above the pad (touch at ~0.18 s)
     rig.step();
     const HubState h = rig.hub();
