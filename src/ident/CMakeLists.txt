@@ -3,4 +3,6 @@
 add_library(pfw_ident STATIC
   record.cpp butterworth.cpp hilbert.cpp spectrum.cpp lm_fit.cpp models.cpp
   impact.cpp lsdof.cpp pia.cpp timefit.cpp stats.cpp identify.cpp)
-target_link_libraries(pfw_ident PUBLIC pfw_common Eigen3::Eigen)
+# Ceres Solver (Debian's libceres-dev) minimises every fit (lm_fit.cpp).
+find_package(Ceres 2.1 REQUIRED GLOBAL)
+target_link_libraries(pfw_ident PUBLIC pfw_common Eigen3::Eigen PRIVATE Ceres::ceres)

@@ -1,5 +1,7 @@
 #include "ident/lm_fit.hpp"
 
+#include <ceres/ceres.h>
+
 #include <cmath>
 #include <limits>
 
@@ -39,63 +41,104 @@ Eigen::MatrixXd numeric_jacobian(const ResidualModel& model, const Eigen::Vector
 }
 
 namespace {
-Eigen::MatrixXd jac(const ResidualModel& model, const Eigen::VectorXd& p) {
-  Eigen::MatrixXd J(model.num_residuals(), p.size());
-  if (!model.jacobian(p, J)) J = numeric_jacobian(model, p);
-  return J;
-}
+
 Eigen::VectorXd clip(Eigen::VectorXd p, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
   return p.cwiseMax(lo).cwiseMin(hi);
 }
+
+// The model as Ceres's one cost block: residuals and Jacobian come from the
+// model (analytic where it has one, central differences otherwise). Ceres
+// evaluates the residuals at a candidate, then residuals and Jacobian again
+// once the step is accepted; the last residuals and Jacobian are kept so that
+// neither that repeat nor the covariance at the solution costs an evaluation.
+class ModelCost final : public ceres::CostFunction {
+public:
+  explicit ModelCost(const ResidualModel& model) : model_(model) {
+    set_num_residuals(int(model.num_residuals()));
+    mutable_parameter_block_sizes()->push_back(int(model.num_params()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Eigen::Map<const Eigen::VectorXd> p(parameters[0], model_.num_params());
+    const Eigen::VectorXd& r = residuals_at(p);
+    if (r.size() != num_residuals() || !r.allFinite()) return false;  // Ceres rejects the step
+    Eigen::Map<Eigen::VectorXd>(residuals, num_residuals()) = r;
+    if (jacobians && jacobians[0]) {
+      const Eigen::MatrixXd& J = jacobian_at(p);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          jacobians[0], num_residuals(), J.cols()) = J;
+    }
+    return true;
+  }
+
+  const Eigen::VectorXd& residuals_at(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+    if (!(p.size() == r_at_.size() && p == r_at_)) {
+      r_at_ = p;
+      model_.residuals(r_at_, r_);
+    }
+    return r_;
+  }
+
+  const Eigen::MatrixXd& jacobian_at(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+    if (!(p.size() == J_at_.size() && p == J_at_)) {
+      J_at_ = p;
+      J_.resize(model_.num_residuals(), p.size());
+      if (!model_.jacobian(J_at_, J_)) J_ = numeric_jacobian(model_, J_at_);
+    }
+    return J_;
+  }
+
+private:
+  const ResidualModel& model_;
+  mutable Eigen::VectorXd r_at_, r_, J_at_;
+  mutable Eigen::MatrixXd J_;
+};
+
+ceres::Solver::Options solver_options(const LmOptions& opt) {
+  ceres::Solver::Options o;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // A handful of parameters against ~10^3 residuals: QR of J directly.
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.max_num_iterations = opt.max_iterations;
+  // The one stopping rule: a step changes the cost by less than this
+  // fraction. The gradient and step-size rules are off: their absolute
+  // thresholds depend on the parameters' units.
+  o.function_tolerance = opt.rel_tolerance;
+  o.gradient_tolerance = 0.0;
+  o.parameter_tolerance = 0.0;
+  // Ceres's LM damping is 1 / radius on the Jacobi-scaled normal equations.
+  o.initial_trust_region_radius = 1.0 / opt.initial_lambda;
+  // Deterministic: one thread, nothing printed.
+  o.num_threads = 1;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  return o;
+}
+
 }  // namespace
 
 FitResult lm_fit(const ResidualModel& model, Eigen::VectorXd p0, const LmOptions& opt) {
   const Eigen::VectorXd lo = model.lower_bounds(), hi = model.upper_bounds();
   FitResult res;
   Eigen::VectorXd p = clip(std::move(p0), lo, hi);
-  Eigen::VectorXd r(model.num_residuals());
-  model.residuals(p, r);
-  double sse = r.squaredNorm();
-  double lambda = opt.initial_lambda;
-  for (int it = 0; it < opt.max_iterations; ++it) {
-    res.iterations = it + 1;
-    const Eigen::MatrixXd J = jac(model, p);
-    const Eigen::MatrixXd A = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
-    bool improved = false;
-    // Marquardt's scaling: damp each parameter by its own curvature, so the
-    // step does not depend on the parameters' units.
-    Eigen::VectorXd d = A.diagonal().cwiseMax(1e-30);
-    for (int tries = 0; tries < 30 && !improved; ++tries) {
-      Eigen::MatrixXd Ad = A;
-      Ad.diagonal() += lambda * d;
-      const Eigen::VectorXd step = Ad.ldlt().solve(-g);
-      const Eigen::VectorXd pn = clip(p + step, lo, hi);
-      Eigen::VectorXd rn(r.size());
-      model.residuals(pn, rn);
-      const double ssen = rn.squaredNorm();
-      if (std::isfinite(ssen) && ssen <= sse) {
-        const double change = sse - ssen;
-        p = pn;
-        r = rn;
-        sse = ssen;
-        lambda = std::max(lambda / 10.0, 1e-12);
-        improved = true;
-        if (change <= opt.rel_tolerance * std::max(sse, std::numeric_limits<double>::min())) res.converged = true;
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) {
-      res.converged = true;  // no downhill step at any damping: a minimum to working precision
-      break;
-    }
-    if (res.converged) break;
+  ModelCost cost(model);
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  problem.AddResidualBlock(&cost, nullptr, p.data());
+  for (Eigen::Index j = 0; j < p.size(); ++j) {
+    if (std::isfinite(lo[j])) problem.SetParameterLowerBound(p.data(), int(j), lo[j]);
+    if (std::isfinite(hi[j])) problem.SetParameterUpperBound(p.data(), int(j), hi[j]);
   }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(opt), &problem, &summary);
+  res.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  res.converged = summary.termination_type == ceres::CONVERGENCE;
   res.p = p;
-  res.sse = sse;
-  res.dof = int(r.size() - p.size());
-  const Eigen::MatrixXd J = jac(model, p);
+  res.sse = cost.residuals_at(p).squaredNorm();  // inf or NaN where p0 itself gave no finite residual
+  res.dof = int(model.num_residuals() - p.size());
+  const Eigen::MatrixXd& J = cost.jacobian_at(p);
   const Eigen::MatrixXd A = J.transpose() * J;
   // Pseudo-inverse by eigen-decomposition: a parameter the data do not
   // constrain gets an infinite sigma instead of a garbage one.
@@ -108,7 +151,7 @@ FitResult lm_fit(const ResidualModel& model, Eigen::VectorXd p0, const LmOptions
     if (ev[i] > tol) inv[i] = 1.0 / ev[i];
     else { inv[i] = 0.0; singular = true; }
   }
-  const double s2 = res.dof > 0 ? sse / res.dof : std::numeric_limits<double>::quiet_NaN();
+  const double s2 = res.dof > 0 ? res.sse / res.dof : std::numeric_limits<double>::quiet_NaN();
   res.covariance = s2 * es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
   res.sigma = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   if (singular) res.sigma.setConstant(std::numeric_limits<double>::infinity());

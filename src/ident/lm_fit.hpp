@@ -1,7 +1,8 @@
 #pragma once
 // Fit machinery shared by every identification model: a model is a residual
 // functor (parameters -> residual vector); lm_fit minimises the sum of squares
-// by Levenberg-Marquardt and returns the parameter covariance. New models (the
+// by Ceres Solver's Levenberg-Marquardt (bounded, single-threaded) and returns
+// the parameter covariance. New models (the
 // later "diagnose" stage) subclass ResidualModel, or FilteredSegmentModel when
 // they are compared with a filtered record, and reuse lm_fit unchanged.
 #include <Eigen/Dense>
@@ -21,7 +22,7 @@ public:
   // Analytic Jacobian d r / d p (num_residuals x num_params); return false
   // (the default) to have lm_fit difference numerically.
   virtual bool jacobian(const Eigen::VectorXd& /*p*/, Eigen::MatrixXd& /*J*/) const { return false; }
-  // Box bounds; a step that leaves the box is clipped back onto it.
+  // Box bounds; a step that leaves the box is projected back onto it.
   virtual Eigen::VectorXd lower_bounds() const;
   virtual Eigen::VectorXd upper_bounds() const;
   // Typical magnitude of each parameter: sets the numeric-difference steps.
@@ -43,7 +44,7 @@ struct FitResult {
   Eigen::VectorXd sigma;       // sqrt(diag(covariance)), 1-sigma
   double sse = 0.0;
   int dof = 0;
-  int iterations = 0;
+  int iterations = 0;  // LM steps tried (accepted and rejected)
   bool converged = false;
 };
 
