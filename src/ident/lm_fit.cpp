@@ -109,6 +109,11 @@ ceres::Solver::Options solver_options(const LmOptions& opt) {
   o.parameter_tolerance = 0.0;
   // Ceres's LM damping is 1 / radius on the Jacobi-scaled normal equations.
   o.initial_trust_region_radius = 1.0 / opt.initial_lambda;
+  // Bounds by projecting the step onto the box, without Ceres's projected
+  // line search: that search takes the Jacobian (2 n residual evaluations by
+  // central differences) at its trial points, and with it the diagnosis of
+  // one record cost 1.4 times as much (docs/benchmarks.md, "Fit solver").
+  o.max_num_line_search_step_size_iterations = 0;
   // Deterministic: one thread, nothing printed.
   o.num_threads = 1;
   o.logging_type = ceres::SILENT;

@@ -1,5 +1,5 @@
 # Tests of the identification stage (issue 4).
-add_executable(pfw_ident_tests test_certified.cpp test_filter.cpp test_record.cpp test_signal.cpp test_stats.cpp)
+add_executable(pfw_ident_tests test_certified.cpp test_filter.cpp test_lm_fit.cpp test_record.cpp test_signal.cpp test_stats.cpp)
 target_include_directories(pfw_ident_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pfw_ident_tests PRIVATE pfw_ident GTest::gtest_main)
 gtest_discover_tests(pfw_ident_tests PROPERTIES LABELS ident)
