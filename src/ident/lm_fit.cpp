@@ -128,6 +128,16 @@ FitResult lm_fit(const ResidualModel& model, Eigen::VectorXd p0, const LmOptions
   FitResult res;
   Eigen::VectorXd p = clip(std::move(p0), lo, hi);
   ModelCost cost(model);
+  res.dof = int(model.num_residuals() - p.size());
+  if (!cost.residuals_at(p).allFinite()) {
+    // No fit from here (the callers skip such a start); Ceres would also
+    // stop at once, and report it on stderr through glog.
+    res.p = p;
+    res.sse = std::numeric_limits<double>::infinity();
+    res.covariance = Eigen::MatrixXd::Constant(p.size(), p.size(), std::numeric_limits<double>::quiet_NaN());
+    res.sigma = Eigen::VectorXd::Constant(p.size(), std::numeric_limits<double>::infinity());
+    return res;
+  }
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
@@ -141,8 +151,7 @@ FitResult lm_fit(const ResidualModel& model, Eigen::VectorXd p0, const LmOptions
   res.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   res.converged = summary.termination_type == ceres::CONVERGENCE;
   res.p = p;
-  res.sse = cost.residuals_at(p).squaredNorm();  // inf or NaN where p0 itself gave no finite residual
-  res.dof = int(model.num_residuals() - p.size());
+  res.sse = cost.residuals_at(p).squaredNorm();
   const Eigen::MatrixXd& J = cost.jacobian_at(p);
   const Eigen::MatrixXd A = J.transpose() * J;
   // Pseudo-inverse by eigen-decomposition: a parameter the data do not

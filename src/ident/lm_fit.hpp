@@ -31,7 +31,7 @@ public:
 };
 
 struct LmOptions {
-  int max_iterations = 200;
+  int max_iterations = 200;  // LM steps tried, accepted or not
   // Stop when a step changes the sum of squares by less than this fraction
   // (1e-12: well below any statistical significance, well above round-off).
   double rel_tolerance = 1e-12;
