@@ -3,9 +3,8 @@
 // fixed blocks of particles and sum per block, so the results do not depend
 // on who computes a block; only the time does. The work per particle varies
 // across a drum or a wheel (a dense shell, a loose core, the walls), and
-// equal block counts leave one thread waiting for the other (measured on the
-// peers' spun drum at 2 threads: 8 % in the pair pass, 30 % in the particle
-// pass). Each thread keeps one contiguous run of blocks, so it keeps the same
+// equal block counts leave one thread waiting for the other
+// (docs/benchmarks.md). Each thread keeps one contiguous run of blocks, so it keeps the same
 // particles in its cache from step to step, and the runs are resized after
 // every few passes so that each would have taken the same time: the blocks' cost is
 // taken as uniform within each thread's run at its measured time.

@@ -15,9 +15,8 @@
 // Every loop of the step (all but the neighbour rebuild) gives each thread
 // one contiguous stretch of particles that changes little from step to step,
 // so their data stays in its core's cache: with dynamic scheduling the data
-// moved between the cores each step, and at times on the 2-vCPU project
-// machine (most likely when its vCPUs sat on different L3 caches) 2 threads
-// ran only 1.4x one thread; static, 1.9x (docs/benchmarks.md). In the two
+// moved between the cores each step, and 2 threads at times ran little
+// faster than one (docs/benchmarks.md has the figures). In the two
 // force passes the stretches are sized by the threads' measured times
 // (block_balancer.hpp), as the work per particle varies across the bed.
 #include <array>
