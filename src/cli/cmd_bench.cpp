@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
 #include "run/run_context.hpp"
@@ -130,20 +131,23 @@ int bench_command(const BenchArgs& a) {
 void register_bench(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<BenchArgs>();
   auto* sub = app.add_subcommand("bench", "Settle a scene or a drop test, then time N steps (no output files)");
-  sub->add_option("config", args->config, "Scene or drop test config (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("config", args->config, "Scene or drop test config (YAML)")->required();
   sub->add_option("--steps", args->steps, "Timed steps (default 10000; a drop test stops when it is done)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_at_least(1));
   sub->add_option("--settle-steps", args->settle_steps, "Untimed steps before timing (default 2000)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_at_least(0));
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_at_least(1));
   sub->add_option("--contact-law", args->contact_law,
                   "Vectors of the contact-law loop: widest (default: AVX2 where the CPU has it), baseline "
                   "(SSE2 on x86-64) or scalar; the same results, for timing")
       ->check(CLI::IsMember({"widest", "baseline", "scalar"}));
   sub->add_option("--set", args->overrides, "Override a config value: key.path=value (repeatable)");
   sub->add_flag("--json", args->json, "Print one JSON object");
-  sub->callback([args, &exit_code] { exit_code = bench_command(*args); });
+  sub->callback([args, &exit_code] {
+    require_config_file(args->config);
+    exit_code = bench_command(*args);
+  });
 }
 
 }  // namespace pfw::cli

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "common/input_error.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
@@ -92,18 +93,18 @@ int run_drop(const run::RunRequest& req) {
 
 }  // namespace
 
-void register_run(CLI::App& app, int& exit_code) {
+void register_run(CLI::App& app, int& exit_code, const std::string& command_line) {
   auto req = std::make_shared<run::RunRequest>();
   auto* sub = app.add_subcommand("run", "Run a simulation: writes OUT/run.h5, OUT/run.xdmf and OUT/summary.json (a drop test config, with wheel_test:, also OUT/record.csv)");
-  sub->add_option("config", req->config_file, "Scene config (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("config", req->config_file, "Scene or drop test config (YAML)")->required();
   sub->add_option("--set", req->overrides, "Override a config value: key.path=value (repeatable)");
   sub->add_option("--out", req->out_dir, "Output directory (default out/<config name>)");
   sub->add_option("--threads", req->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_at_least(1));
   sub->add_flag("--quiet", req->quiet, "No progress line and no summary on stdout");
-  sub->callback([req, &exit_code] {
-    req->command_line = "pfwheel run " + req->config_file;
-    for (const auto& o : req->overrides) req->command_line += " --set " + o;
+  sub->callback([req, &exit_code, &command_line] {
+    require_config_file(req->config_file);
+    req->command_line = command_line;
     exit_code = io::is_wheel_test_config(req->config_file) ? run_drop(*req) : run_scene(*req);
   });
 }

@@ -8,6 +8,26 @@
 #include "pfw/version.hpp"
 #include "rig/bullet_info.hpp"
 
+namespace pfw::cli {
+
+std::string shell_words(int argc, const char* const* argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string w = argv[i];
+    const bool plain = !w.empty() && w.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                         "0123456789_./=:,+@%^-") == std::string::npos;
+    std::string q = plain ? w : "'";
+    if (!plain) {
+      for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      q += "'";
+    }
+    line += (i ? " " : "") + q;
+  }
+  return line;
+}
+
+}  // namespace pfw::cli
+
 int main(int argc, char** argv) {
   CLI::App app{"pfwheel: discrete-element simulator of a particle-filled wheel "
                "and its rolling drop test"};
@@ -15,7 +35,8 @@ int main(int argc, char** argv) {
                                         pfw::rig::bullet_version() + ")");
   app.require_subcommand(1);
   int exit_code = pfw::kExitOk;
-  pfw::cli::register_run(app, exit_code);
+  const std::string command_line = pfw::cli::shell_words(argc, argv);
+  pfw::cli::register_run(app, exit_code, command_line);
   pfw::cli::register_bench(app, exit_code);
   pfw::cli::register_identify(app, exit_code);
   pfw::cli::register_diagnose(app, exit_code);

@@ -47,6 +47,13 @@ def test_run_writes_the_documented_outputs(tmp_path):
         for key in ("config_text", "code_version", "threads", "wall_seconds", "time_step_s"):
             assert key in f.attrs, key
         assert "duration_s" in str(f.attrs["config_text"])
+        # The whole command as given, --out and --threads included, quoted
+        # where a shell would need it.
+        cmd = f.attrs["command_line"]
+        cmd = cmd.decode() if isinstance(cmd, bytes) else str(cmd)
+        assert cmd == " ".join([PFWHEEL, "run", SMALL, "--out", str(out), "--quiet", "--threads", "2",
+                                "--set", "time.duration_s=0.02", "--set", "output.snapshot_every_steps=100",
+                                "--set", "output.series_every_steps=10"])
         t = f["series/time_s"][:]
         assert np.all(np.diff(t) > 0) and abs(t[-1] - s["simulated_seconds"]) < 1e-12
         assert len(t) == steps // 10 + 1 + (1 if steps % 10 else 0)
@@ -108,6 +115,21 @@ def test_bench_json_has_the_documented_keys():
         assert key in j, key
     assert j["particles"] == 2000 and j["steps"] == 50 and j["threads"] == 1
     assert j["particle_steps_per_s"] > 0
+
+
+def test_misuse_is_named_in_one_short_line(tmp_path):
+    # A bad count names the option and the rule (not the double's range); a
+    # misspelt option is reported as such, before the config is looked for;
+    # a missing config is named. All exit 2 and write nothing.
+    for args, words in ((["run", SMALL, "--threads", "0"], ["--threads", ">= 1"]),
+                        (["bench", SMALL, "--steps", "-3"], ["--steps", ">= 1"]),
+                        (["run", "--frobnicate", "x"], ["--frobnicate"]),
+                        (["run", str(tmp_path / "none.yaml")], ["none.yaml", "no such config file"])):
+        r = run(args + ["--out", str(tmp_path / "out")])
+        assert r.returncode == 2, (args, r.stderr)
+        first = r.stderr.strip().splitlines()[0]
+        assert len(first) < 160 and all(w in first for w in words), (args, r.stderr)
+        assert not (tmp_path / "out").exists()
 
 
 def test_version_and_help():

@@ -1,0 +1,36 @@
+#pragma once
+// Checks shared by the subcommands' options, with one-line messages that
+// name the rule (CLI11's numeric ranges print the double's full range).
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "common/input_error.hpp"
+
+namespace pfw::cli {
+
+// A whole number >= min (counts: threads, steps).
+inline CLI::Validator whole_number_at_least(long long min) {
+  return CLI::Validator(
+      [min](std::string& s) -> std::string {
+        std::size_t used = 0;
+        long long v = 0;
+        try {
+          v = std::stoll(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || s.empty() || v < min) return "must be a whole number >= " + std::to_string(min);
+        return {};
+      },
+      "INT>=" + std::to_string(min));
+}
+
+// The config file named on the command line exists; checked once the whole
+// command line is read, so a misspelt option is reported as such first.
+inline void require_config_file(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "", "no such config file");
+}
+
+}  // namespace pfw::cli
