@@ -45,14 +45,13 @@ struct Bench {
 };
 
 int bench_command(const BenchArgs& a) {
-  const int threads_wanted = a.threads;
+  const int threads = run::set_threads(a.threads);
   std::unique_ptr<run::LoadedScene> scene;
   std::unique_ptr<wheel::RollingDrop> drop;
   Bench b;
   wheel::DropStageTiming drop0;  // the drop test's split at the start of the timed steps
   if (io::is_wheel_test_config(a.config)) {
     const wheel::WheelRunConfig cfg = io::load_wheel_config(a.config, a.overrides);
-    run::set_threads(threads_wanted);
     drop = std::make_unique<wheel::RollingDrop>(cfg);
     b.sim = &drop->sim();
     b.set_contact_law = [&](ContactLawVectors v) { drop->set_contact_law_vectors(v); };
@@ -73,7 +72,6 @@ int bench_command(const BenchArgs& a) {
     b.facts = [] { return nlohmann::json::object(); };
     b.time_step_explanation = scene->scene.time_step.explanation;
   }
-  const int threads = run::set_threads(threads_wanted);
   const Simulation& sim = *b.sim;
   b.set_contact_law(a.contact_law == "scalar"     ? ContactLawVectors::scalar
                     : a.contact_law == "baseline" ? ContactLawVectors::baseline
