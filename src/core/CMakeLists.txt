@@ -1,6 +1,5 @@
 add_library(pfw_core STATIC
   materials.cpp
-  mesh_watch.cpp
   neighbour_grid.cpp
   pair_forces.cpp
   particles.cpp

@@ -49,7 +49,6 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
   frame_build_.resize(frame_wall_.size());
   mesh_build_vertices_.resize(walls_.size());
   mesh_node_forces_.resize(walls_.size());
-  vertex_displacement_m_.resize(walls_.size());
   for (std::size_t wi = 0; wi < walls_.size(); ++wi)
     if (walls_[wi].deformable) mesh_node_forces_[wi].assign(walls_[wi].vertices_m.size(), k::Vec3{});
   for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
@@ -142,30 +141,15 @@ Simulation::FrameMap Simulation::frame_map(std::size_t f) const {
   return m;
 }
 
-double Simulation::mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m) {
+double Simulation::mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m) const {
   const Wall& w = walls_[wall];
-  std::vector<k::Vec3>& disp = vertex_displacement_m_[wall];
-  disp.clear();
   const int fw = frame_wall_[f];
   if (!w.deformable && (fw >= 0 ? same_motion(w.motion, walls_[static_cast<std::size_t>(fw)].motion) : !w.motion.moves()))
     return 0.0;  // a rigid mesh at rest in this frame
   double max2 = 0.0;
   const std::vector<k::Vec3>& ref = mesh_build_vertices_[wall];
-  disp.resize(ref.size());
-  for (std::size_t v = 0; v < ref.size(); ++v) {
-    disp[v] = w.vertices_m[v] - m.apply(ref[v]);
-    max2 = std::max(max2, k::norm2(disp[v]));
-  }
+  for (std::size_t v = 0; v < ref.size(); ++v) max2 = std::max(max2, k::norm2(w.vertices_m[v] - m.apply(ref[v])));
   return std::sqrt(max2);
-}
-
-bool Simulation::meshes_clear_locally(const FrameMap& m) {
-  const std::size_t n = parts_.size();
-  particle_displacement_m_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i)
-    particle_displacement_m_[i] = k::Vec3{parts_.x_m[i], parts_.y_m[i], parts_.z_m[i]} - m.apply({xref_[i], yref_[i], zref_[i]});
-  return mesh_watch_.clear(walls_, vertex_displacement_m_, particle_displacement_m_);
 }
 
 bool Simulation::needs_rebuild() {
@@ -209,14 +193,11 @@ bool Simulation::frames_pass(const FrameMap* maps, const bool* use) {
   for (int f = 0; f < nf; ++f) {
     if (!use[f] || over[f] > 0.0) continue;
     particles_within_skins_ = true;
-    // Every mesh within the smallest margin of all: valid. Else the motion
-    // of the triangles relative to the particles near them (MeshWatch).
     bool mesh_ok = true;
-    for (std::size_t wi = 0; wi < walls_.size(); ++wi)
+    for (std::size_t wi = 0; wi < walls_.size() && mesh_ok; ++wi)
       if (walls_[wi].kind == WallKind::mesh &&
           mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > margin[f])
         mesh_ok = false;
-    if (!mesh_ok) mesh_ok = meshes_clear_locally(maps[f]);
     if (mesh_ok) {
       frame_hint_ = f;
       return true;
@@ -345,15 +326,9 @@ void Simulation::rebuild() {
   // Carried contacts touch: the next pair pass writes their j-sides.
 
   // 6. Mesh candidates and the reference positions.
-  if (any_mesh_) {
+  if (any_mesh_)
     build_mesh_candidates(walls_, parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(),
                           parts_.radius_m.data(), half_skin_m_.data(), n, mesh_cand_);
-    // Twice the largest candidate reach: the far particles may then move
-    // r + 4 h relative to the mesh.
-    const double h_max = n > 0 ? *std::max_element(half_skin_m_.begin(), half_skin_m_.end()) : 0.0;
-    mesh_watch_.build(walls_, parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), half_skin_m_.data(), n,
-                      2.0 * (rmax_m_ + 2.0 * h_max), rmax_m_);
-  }
   xref_ = parts_.x_m; yref_ = parts_.y_m; zref_ = parts_.z_m;
   for (std::size_t f = 0; f < frame_wall_.size(); ++f)
     if (frame_wall_[f] >= 0) {

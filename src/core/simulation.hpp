@@ -26,7 +26,6 @@
 #include "core/block_balancer.hpp"
 #include "core/diagnostics.hpp"
 #include "core/materials.hpp"
-#include "core/mesh_watch.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/particles.hpp"
 #include "core/walls.hpp"
@@ -180,12 +179,7 @@ private:
   void wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads,
                    std::vector<MeshForce>& mesh_forces);
   FrameMap frame_map(std::size_t f) const;
-  // The largest displacement of a mesh wall's vertices since the build in
-  // frame f; each vertex's in vertex_displacement_m_[wall] (empty: at rest).
-  double mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m);
-  // MeshWatch on the displacements in frame map m (those of the meshes
-  // already in vertex_displacement_m_).
-  bool meshes_clear_locally(const FrameMap& m);
+  double mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m) const;
   void reduce();
 
   Particles parts_;
@@ -218,9 +212,6 @@ private:
   std::vector<int> frame_wall_;                 // -1: the lab; else the wall whose motion it is
   std::vector<FramePose> frame_build_;
   std::vector<std::vector<k::Vec3>> mesh_build_vertices_;  // per wall (meshes): vertices at the last build
-  MeshWatch mesh_watch_;                                    // the local test of the meshes' motion
-  std::vector<std::vector<k::Vec3>> vertex_displacement_m_;  // per wall, scratch of frames_pass
-  std::vector<k::Vec3> particle_displacement_m_;             // per particle, scratch of frames_pass
   std::vector<std::vector<k::Vec3>> mesh_node_forces_;     // per wall (deformable meshes)
   std::vector<std::vector<MeshForce>> part_block_mesh_forces_;
   std::int64_t builds_ = 0, builds_for_meshes_ = 0;
