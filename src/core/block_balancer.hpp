@@ -4,10 +4,11 @@
 // on who computes a block; only the time does. The work per particle varies
 // across a drum or a wheel (a dense shell, a loose core, the walls), and
 // equal block counts leave one thread waiting for the other
-// (docs/benchmarks.md). Each thread keeps one contiguous run of blocks, so it keeps the same
-// particles in its cache from step to step, and the runs are resized after
-// every few passes so that each would have taken the same time: the blocks' cost is
-// taken as uniform within each thread's run at its measured time.
+// (docs/benchmarks.md). Each thread keeps one contiguous run of blocks, so
+// it keeps the same particles in its cache from step to step, and the runs
+// are resized after every few passes so that each would have taken the same
+// time: the blocks' cost is taken as uniform within each thread's run at its
+// measured time.
 #include <omp.h>
 
 #include <algorithm>

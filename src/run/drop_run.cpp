@@ -45,11 +45,6 @@ nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::System
           {"stiffness_work_j", e.stiffness_work_j}};
 }
 
-double gravity_magnitude_mps2(const wheel::WheelRunConfig& cfg) {
-  return std::sqrt(cfg.gravity_mps2[0] * cfg.gravity_mps2[0] + cfg.gravity_mps2[1] * cfg.gravity_mps2[1] +
-                   cfg.gravity_mps2[2] * cfg.gravity_mps2[2]);
-}
-
 // The drop test stepped through its sequence; its series are the DEM's and
 // the wheel's, its snapshot also flushes the sensor rows gathered since.
 class DropSteps : public SteppedRun {
@@ -122,7 +117,7 @@ ident::Record virtual_record(const wheel::RollingDrop& drop, const wheel::WheelR
   std::map<std::string, std::string> meta{{"rpm", format_number(cfg.drop.rpm)},
                                           {"mass_kg", format_number(drop.wheel_mass_kg())},
                                           {"fill_pct", format_number(cfg.fill.fill_pct)},
-                                          {"gravity_mps2", format_number(gravity_magnitude_mps2(cfg))},
+                                          {"gravity_mps2", format_number(cfg.gravity_magnitude_mps2())},
                                           {"source", "pfwheel virtual accelerometer (gain applied)"},
                                           {"code_version", kVersion},
                                           {"config_file", cfg.source_file},

@@ -200,8 +200,7 @@ void RollingDrop::update_phase() {
       }
       if (t - window_start_s_ < window_s_ - 1e-12) break;
       const double mean = window_count_ > 0 ? window_sum_j_ / static_cast<double>(window_count_) : 0.0;
-      const double g = std::sqrt(cfg_.gravity_mps2[0] * cfg_.gravity_mps2[0] + cfg_.gravity_mps2[1] * cfg_.gravity_mps2[1] +
-                                 cfg_.gravity_mps2[2] * cfg_.gravity_mps2[2]);
+      const double g = cfg_.gravity_magnitude_mps2();
       // The energy scale below which changes do not matter: lifting the
       // charge by one sphere diameter.
       const double e_ref = model_.charge_mass_kg * g * 2.0 * model_.sphere_radius_m;

@@ -4,6 +4,7 @@
 // defaults (the YAML loader, src/io/config_load.cpp, fills them; the rig's
 // own defaults are in src/rig/rig.hpp). All SI, units in the names. The
 // sources of the defaults are in docs/wheel.md.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -96,6 +97,10 @@ struct WheelRunConfig {
   std::string source_file, source_text;
   TimeConfig time;                  // duration_s is not used: the sequence decides
   Vec3Array gravity_mps2{0.0, -9.81, 0.0};
+  double gravity_magnitude_mps2() const {
+    return std::sqrt(gravity_mps2[0] * gravity_mps2[0] + gravity_mps2[1] * gravity_mps2[1] +
+                     gravity_mps2[2] * gravity_mps2[2]);
+  }
   ContactConfig contact;
   std::vector<MaterialConfig> materials;
   NeighbourConfig neighbour;

@@ -285,8 +285,14 @@ public:
     u0_ = u_lo;
     v0_ = v_lo;
     cell_ = std::max(std::sqrt(area / static_cast<double>(tris_.size())), 1e-9 * (1.0 + (u_hi - u_lo) + (v_hi - v_lo)));
-    nu_ = std::min<long>(4096, static_cast<long>((u_hi - u_lo) / cell_) + 1);
-    nv_ = std::min<long>(4096, static_cast<long>((v_hi - v_lo) / cell_) + 1);
+    // A few cells a triangle at most (coarser if a flung node stretched the
+    // box: the grid's memory stays that of the triangles).
+    auto dims = [&] {
+      nu_ = static_cast<long>((u_hi - u_lo) / cell_) + 1;
+      nv_ = static_cast<long>((v_hi - v_lo) / cell_) + 1;
+    };
+    for (dims(); static_cast<double>(nu_) * static_cast<double>(nv_) > 4.0 * static_cast<double>(tris_.size()) + 16.0; dims())
+      cell_ *= 2.0;
     cells_.assign(static_cast<std::size_t>(nu_ * nv_), {});
     for (std::size_t t = 0; t < boxes.size(); ++t)
       for (long iu = bin(boxes[t][0], u0_, nu_); iu <= bin(boxes[t][1], u0_, nu_); ++iu)
