@@ -1,4 +1,5 @@
 // pfwheel run CONFIG.yaml [--set key.path=value ...] [--out DIR] [--threads N] [--quiet]
+// pfwheel run --resume OUT [--threads N] [--quiet]
 // Parses the command and prints; the runs themselves are src/run's.
 #include <CLI/CLI.hpp>
 
@@ -7,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
 #include "common/input_error.hpp"
+#include "io/checkpoint.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
 #include "run/drop_run.hpp"
@@ -25,7 +27,7 @@ int run_scene(const run::RunRequest& req) {
   run::SceneRun r(req);  // bad input stops here, nothing written
   const Simulation& sim = r.sim();
   if (!req.quiet) {
-    std::printf("pfwheel %s: %s\n", kVersion, req.config_file.c_str());
+    std::printf("pfwheel %s: %s\n", kVersion, r.scene().config.source_file.c_str());
     std::printf("  %zu particles, %zu walls, %d threads\n", sim.particles().size(), sim.walls().size(), r.threads());
     std::printf("  %s\n", r.scene().scene.time_step.explanation.c_str());
     std::printf("  %lld steps to %.4g s; output in %s\n", static_cast<long long>(r.total_steps()),
@@ -56,7 +58,7 @@ int run_drop(const run::RunRequest& req) {
   const wheel::RollingDrop& drop = r.drop();
   const wheel::WheelModel& model = drop.model();
   if (!req.quiet) {
-    std::printf("pfwheel %s: rolling drop test %s\n", kVersion, req.config_file.c_str());
+    std::printf("pfwheel %s: rolling drop test %s\n", kVersion, cfg.source_file.c_str());
     std::printf("  %lld spheres (r = %.4g m, %.1f %% of %lld), carcass %s (%zu nodes, link k %.3g N/m), %d threads\n",
                 static_cast<long long>(model.spheres), model.sphere_radius_m, cfg.fill.fill_pct,
                 static_cast<long long>(cfg.fill.max_count), io::to_string(cfg.carcass.model), model.mesh.nodes_m.size(),
@@ -85,9 +87,12 @@ int run_drop(const run::RunRequest& req) {
     }
     std::printf("  wrote %s/run.h5, run.xdmf, record.csv, summary.json\n", r.out_dir().string().c_str());
   }
-  if (res.exit_code == run::kExitEscaped)
+  if (res.exit_code == run::kExitRunStopped && res.escaped > 0)
     std::fprintf(stderr, "pfwheel: %lld spheres left the carcass at t = %.4g s: the run stopped (exit %d)\n",
-                 static_cast<long long>(res.escaped), sum.simulated_seconds, run::kExitEscaped);
+                 static_cast<long long>(res.escaped), sum.simulated_seconds, run::kExitRunStopped);
+  else if (res.exit_code == run::kExitRunStopped)
+    std::fprintf(stderr, "pfwheel: the drop test stopped at t = %.4g s: %s (exit %d)\n", sum.simulated_seconds,
+                 sum.status.c_str(), run::kExitRunStopped);
   return res.exit_code;
 }
 
@@ -96,15 +101,32 @@ int run_drop(const run::RunRequest& req) {
 void register_run(CLI::App& app, int& exit_code, const std::string& command_line) {
   auto req = std::make_shared<run::RunRequest>();
   auto* sub = app.add_subcommand("run", "Run a simulation: writes OUT/run.h5, OUT/run.xdmf and OUT/summary.json (a drop test config, with wheel_test:, also OUT/record.csv)");
-  sub->add_option("config", req->config_file, "Scene or drop test config (YAML)")->required();
+  sub->add_option("config", req->config_file, "Scene or drop test config (YAML); not with --resume");
   sub->add_option("--set", req->overrides, "Override a config value: key.path=value (repeatable)");
   sub->add_option("--out", req->out_dir, "Output directory (default out/<config name>)");
   sub->add_option("--threads", req->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(whole_number_at_least(1));
   sub->add_flag("--quiet", req->quiet, "No progress line and no summary on stdout");
+  sub->add_option("--resume", req->resume_dir,
+                  "Continue the run in this output folder from its last checkpoint (OUT/checkpoint.pfwstate, written "
+                  "every output.checkpoint_every_s and at SIGINT/SIGTERM): the config comes from the checkpoint, and "
+                  "the outputs come out as the uninterrupted run's, bit for bit");
   sub->callback([req, &exit_code, &command_line] {
-    require_config_file(req->config_file);
     req->command_line = command_line;
+    if (!req->resume_dir.empty()) {
+      if (!req->config_file.empty() || !req->overrides.empty() || !req->out_dir.empty())
+        throw InputError("", "--resume", req->resume_dir,
+                         "takes no CONFIG, --set or --out: the run goes on with the config of its checkpoint, in its "
+                         "folder");
+      const io::Checkpoint c = io::read_checkpoint(std::filesystem::path(req->resume_dir) / io::kCheckpointFileName);
+      if (!req->quiet)
+        std::printf("resuming %s from its checkpoint at %.6g s simulated (step %lld)\n", req->resume_dir.c_str(),
+                    c.time_s, static_cast<long long>(c.step));
+      exit_code = c.kind == "drop" ? run_drop(*req) : run_scene(*req);
+      return;
+    }
+    if (req->config_file.empty()) throw CLI::RequiredError("config");
+    require_config_file(req->config_file);
     exit_code = io::is_wheel_test_config(req->config_file) ? run_drop(*req) : run_scene(*req);
   });
 }

@@ -115,6 +115,9 @@ struct TimeConfig {
 struct OutputConfig {
   std::int64_t series_every_steps = 100;     // energies, contact count, wall loads
   std::int64_t snapshot_every_steps = 2000;  // particle states (0: first and last only)
+  // A checkpoint (OUT/checkpoint.pfwstate, `pfwheel run --resume OUT`) every
+  // this much simulated time, s, and at SIGINT/SIGTERM; 0: at the signals only.
+  double checkpoint_every_s = 0.25;
 };
 
 struct SceneConfig {

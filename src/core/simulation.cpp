@@ -61,6 +61,62 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
   refresh();
 }
 
+template <class Archive, class Self>
+void Simulation::state_fields(Archive& ar, Self& s) {
+  std::uint64_t particles = s.parts_.size(), walls = s.walls_.size();
+  ar.field("particles", particles);
+  ar.field("walls", walls);
+  if (particles != s.parts_.size() || walls != s.walls_.size())
+    throw state::MismatchError("the saved state has " + std::to_string(particles) + " particles and " +
+                               std::to_string(walls) + " walls; this run has " + std::to_string(s.parts_.size()) +
+                               " and " + std::to_string(s.walls_.size()));
+  auto& q = s.parts_;
+  ar.field("id", q.id); ar.field("species", q.species);
+  ar.field("radius_m", q.radius_m); ar.field("mass_kg", q.mass_kg);
+  ar.field("inv_mass_per_kg", q.inv_mass_per_kg); ar.field("inv_inertia_per_kg_m2", q.inv_inertia_per_kg_m2);
+  ar.field("x_m", q.x_m); ar.field("y_m", q.y_m); ar.field("z_m", q.z_m);
+  ar.field("vx_mps", q.vx_mps); ar.field("vy_mps", q.vy_mps); ar.field("vz_mps", q.vz_mps);
+  ar.field("wx_radps", q.wx_radps); ar.field("wy_radps", q.wy_radps); ar.field("wz_radps", q.wz_radps);
+  ar.field("fx_n", q.fx_n); ar.field("fy_n", q.fy_n); ar.field("fz_n", q.fz_n);
+  ar.field("tx_nm", q.tx_nm); ar.field("ty_nm", q.ty_nm); ar.field("tz_nm", q.tz_nm);
+  ar.field("ext_fx_n", q.ext_fx_n); ar.field("ext_fy_n", q.ext_fy_n); ar.field("ext_fz_n", q.ext_fz_n);
+  for (std::size_t w = 0; w < s.walls_.size(); ++w) {
+    auto& wall = s.walls_[w];
+    const std::string at = "wall[" + std::to_string(w) + "].";
+    ar.field(at + "motion", wall.motion);
+    ar.field(at + "point_m", wall.point_m);
+    ar.field(at + "direction", wall.direction);
+    ar.field(at + "vertices_m", wall.vertices_m);
+    ar.field(at + "vertex_velocities_mps", wall.vertex_velocities_mps);
+  }
+  ar.field("time_s", s.time_s_); ar.field("step", s.step_);
+  ar.field("pairs.i", s.pairs_.i); ar.field("pairs.j", s.pairs_.j); ar.field("pairs.first", s.pairs_.first);
+  ar.field("pair_hist", s.pair_hist_); ar.field("pair_roll", s.pair_roll_); ar.field("pair_touch", s.pair_touch_);
+  ar.field("pair_sum_force", s.pair_sum_force_); ar.field("pair_sum_torque", s.pair_sum_torque_);
+  ar.field("jfirst", s.jfirst_); ar.field("jslot", s.jslot_); ar.field("jside", s.jside_);
+  ar.field("wall_slots", s.wall_slots_); ar.field("wall_slots_used", s.wall_slots_used_);
+  ar.field("mesh_cand.start", s.mesh_cand_.start);
+  ar.field("mesh_cand.wall", s.mesh_cand_.wall_and_tri_wall);
+  ar.field("mesh_cand.tri", s.mesh_cand_.wall_and_tri_tri);
+  ar.field("xref", s.xref_); ar.field("yref", s.yref_); ar.field("zref", s.zref_);
+  ar.field("half_skin_m", s.half_skin_m_); ar.field("wide_count", s.wide_count_);
+  ar.field("frame_hint", s.frame_hint_); ar.field("frame_build", s.frame_build_);
+  ar.field("mesh_build_vertices", s.mesh_build_vertices_);
+  ar.field("mesh_node_forces", s.mesh_node_forces_);
+  ar.field("builds", s.builds_); ar.field("builds_for_meshes", s.builds_for_meshes_);
+  ar.field("ledger", s.ledger_); ar.field("last", s.last_);
+  ar.field("last_wall_contacts", s.last_wall_contacts_); ar.field("last_loads", s.last_loads_);
+}
+
+void Simulation::save_state(state::Writer& w) const { state_fields(w, *this); }
+
+void Simulation::load_state(state::Reader& r) {
+  state_fields(r, *this);
+  if (frame_build_.size() != frame_wall_.size() || mesh_build_vertices_.size() != walls_.size() ||
+      jfirst_.size() != parts_.size() + 1 || wall_slots_.size() != parts_.size() * kWallSlots)
+    throw state::MismatchError("the saved state's lists do not fit this run's particles and walls");
+}
+
 void Simulation::refresh() {
   pair_forces();
   particle_pass(false);

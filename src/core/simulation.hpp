@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/state_archive.hpp"
 #include "core/block_balancer.hpp"
 #include "core/diagnostics.hpp"
 #include "core/materials.hpp"
@@ -113,6 +114,17 @@ public:
   // Recomputes forces at the current state (after tests edit particles).
   void refresh();
 
+  // The state the next step continues from (common/state_archive.hpp):
+  // everything a step reads that an earlier step wrote (particles, walls'
+  // poses, the pair list in its order, contact histories, the rebuild test's
+  // references, the sums of the last step). A Simulation built from the
+  // same config and given it steps on bit for bit as the saved one would
+  // have. Wall-clock timings and the thread balance are not state (they
+  // change no result). load_state throws state::MismatchError when the saved
+  // run has other particles or walls.
+  void save_state(state::Writer& w) const;
+  void load_state(state::Reader& r);
+
   // Coupling to bodies outside the DEM (the wheel's rig and carcass). Before
   // step(), the caller sets the pose of each driven wall and the vertices of
   // each deformable mesh at the step's end time; after it, it reads the
@@ -169,6 +181,8 @@ private:
     }
   };
 
+  template <class Archive, class Self>
+  static void state_fields(Archive& ar, Self& s);
   void kick_drift();
   bool needs_rebuild();
   bool frames_pass(const FrameMap* maps, const bool* use);

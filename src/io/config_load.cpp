@@ -186,7 +186,10 @@ struct SceneSchema {
     output.integer("series_every_steps", &OutputConfig::series_every_steps, Need::optional, std::int64_t{1},
                    "energies, contacts and wall loads every this many steps")
         .integer("snapshot_every_steps", &OutputConfig::snapshot_every_steps, Need::optional, std::int64_t{0},
-                 "particle states every this many steps; 0: first and last only");
+                 "particle states every this many steps; 0: first and last only")
+        .number("checkpoint_every_s", &OutputConfig::checkpoint_every_s, Need::optional, ge(0),
+                "a checkpoint (OUT/checkpoint.pfwstate, for `pfwheel run --resume OUT`) every this much simulated "
+                "time, s, and at SIGINT/SIGTERM; 0: at the signals only");
 
     scene.section("time", &SceneConfig::time, Need::required, time, "time span and step")
         .vec3("gravity_mps2", &SceneConfig::gravity_mps2, Need::optional, VecKind::any, "gravity, m/s^2")

@@ -10,6 +10,9 @@
 #include <stdexcept>
 
 #include "common/atomic_file.hpp"
+#include "common/input_error.hpp"
+#include "common/state_archive.hpp"
+#include "io/checkpoint.hpp"
 
 namespace pfw::io {
 
@@ -83,6 +86,12 @@ Handle group(hid_t parent, const std::string& name) {
   return {check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
           H5Gclose};
 }
+// A resumed run's writer opens what the run created before (existing = true).
+Handle group(hid_t parent, const std::string& name, bool existing) {
+  if (existing && H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0)
+    return {check(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "open group " + name), H5Gclose};
+  return group(parent, name);
+}
 
 void delete_attr_if_any(hid_t obj, const char* name) {
   if (H5Aexists(obj, name) > 0) check(H5Adelete(obj, name), std::string("replace attribute ") + name);
@@ -145,7 +154,13 @@ void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t
 class Series {
 public:
   Series() = default;
-  Series(hid_t parent, const std::string& name, hid_t type, hsize_t cols) : type_(type), cols_(cols), name_(name) {
+  // existing: open the dataset a run began (resumed), else create it.
+  Series(hid_t parent, const std::string& name, hid_t type, hsize_t cols, bool existing = false)
+      : type_(type), cols_(cols), name_(name) {
+    if (existing) {
+      d_ = Handle(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+      return;
+    }
     const int rank = cols ? 2 : 1;
     const hsize_t dims[2] = {0, cols};
     const hsize_t maxdims[2] = {H5S_UNLIMITED, cols};
@@ -168,6 +183,11 @@ public:
     Handle ms(check(H5Screate_simple(rank, count, nullptr), "create space"), H5Sclose);
     check(H5Dwrite(d_.get(), type_, ms.get(), fs.get(), H5P_DEFAULT, row), "write " + name_);
   }
+  // Drops the rows from `rows` on (those a resumed run writes again).
+  void truncate(hsize_t rows) {
+    const hsize_t dims[2] = {rows, cols_};
+    check(H5Dset_extent(d_.get(), dims), "shrink " + name_);
+  }
 
 private:
   Handle d_;
@@ -184,7 +204,7 @@ struct SnapshotInfo {
 };
 
 std::string snapshot_name(std::size_t index) {
-  char buf[16];
+  char buf[24];  // 7 digits, up to 20 for the largest index
   std::snprintf(buf, sizeof buf, "%07zu", index);
   return buf;
 }
@@ -271,7 +291,74 @@ struct RunWriter::Impl {
     hsize_t rows = 0;
   };
   std::vector<Table> tables;
+  bool existing = false;                 // resumed: the file and its datasets exist
+  std::vector<hsize_t> resumed_table_rows;  // per table, from the checkpoint
+
+  void open_layout();
+  std::vector<Series*> all_series();
 };
+
+// Creates (or, resumed, opens) the series datasets.
+void RunWriter::Impl::open_layout() {
+  const hid_t root = file.get();
+  series_group = group(root, "series", existing);
+  const hid_t sg = series_group.get();
+  step = Series(sg, "step", H5T_NATIVE_INT64, 0, existing);
+  time = Series(sg, "time_s", H5T_NATIVE_DOUBLE, 0, existing);
+  Handle eg = group(sg, "energy", existing);
+  for (const auto& f : kEnergyFields) energy.emplace_back(eg.get(), f.name, H5T_NATIVE_DOUBLE, 0, existing);
+  dissipated_total = Series(eg.get(), "dissipated_total_j", H5T_NATIVE_DOUBLE, 0, existing);
+  particle_contacts = Series(sg, "particle_contacts", H5T_NATIVE_INT64, 0, existing);
+  wall_contacts = Series(sg, "wall_contacts", H5T_NATIVE_INT64, 0, existing);
+  Handle wg = group(sg, "walls", existing);
+  for (const auto& name : info.wall_names) {
+    Handle w = group(wg.get(), name, existing);
+    wall_force.emplace_back(w.get(), "force_n", H5T_NATIVE_DOUBLE, 3, existing);
+    wall_torque.emplace_back(w.get(), "torque_nm", H5T_NATIVE_DOUBLE, 3, existing);
+  }
+  snapshots_group = group(root, "snapshots", existing);
+}
+
+std::vector<Series*> RunWriter::Impl::all_series() {
+  std::vector<Series*> out{&step, &time, &dissipated_total, &particle_contacts, &wall_contacts};
+  for (auto* list : {&energy, &wall_force, &wall_torque})
+    for (Series& x : *list) out.push_back(&x);
+  return out;
+}
+
+namespace {
+template <class Archive, class Impl>
+void writer_fields(Archive& ar, Impl& m) {
+  ar.field("rows", m.rows);
+  ar.field("have_last", m.have_last);
+  ar.field("last.step", m.last.step);
+  ar.field("last.time_s", m.last.time_s);
+  ar.field("last.energy", m.last.energy);
+  ar.field("last.particle_contacts", m.last.particle_contacts);
+  ar.field("last.wall_contacts", m.last.wall_contacts);
+  ar.field("last.wall_loads", m.last.wall_loads);
+  std::vector<std::int64_t> steps, counts;
+  std::vector<double> times;
+  for (const SnapshotInfo& x : m.snapshots) { steps.push_back(x.step); counts.push_back(x.n); times.push_back(x.time_s); }
+  ar.field("snapshot_steps", steps);
+  ar.field("snapshot_times_s", times);
+  ar.field("snapshot_particles", counts);
+  if (steps.size() != times.size() || steps.size() != counts.size())
+    throw state::MismatchError("the writer's snapshot lists differ in length");
+  if constexpr (std::is_same_v<Archive, state::Reader>) {
+    m.snapshots.clear();
+    for (std::size_t k = 0; k < steps.size(); ++k) m.snapshots.push_back({snapshot_name(k), steps[k], times[k], counts[k]});
+  }
+}
+}  // namespace
+
+void RunWriter::save_state(state::Writer& w) const {
+  const Impl& m = *impl_;
+  writer_fields(w, m);
+  std::vector<hsize_t> table_rows;
+  for (const Impl::Table& t : m.tables) table_rows.push_back(t.rows);
+  w.field("table_rows", table_rows);
+}
 
 RunWriter::RunWriter(const std::filesystem::path& out_dir, const SceneConfig& cfg, const RunInfo& info)
     : RunWriter(out_dir, cfg.source_file, cfg.source_text, info) {}
@@ -304,23 +391,46 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   attr_strings(root, "wall_names", info.wall_names);
   attr_string(root, "command_line", info.command_line);
   attr_string(root, "status", "running");
+  m.open_layout();
+}
 
-  m.series_group = group(root, "series");
-  const hid_t sg = m.series_group.get();
-  m.step = Series(sg, "step", H5T_NATIVE_INT64, 0);
-  m.time = Series(sg, "time_s", H5T_NATIVE_DOUBLE, 0);
-  Handle eg = group(sg, "energy");
-  for (const auto& f : kEnergyFields) m.energy.emplace_back(eg.get(), f.name, H5T_NATIVE_DOUBLE, 0);
-  m.dissipated_total = Series(eg.get(), "dissipated_total_j", H5T_NATIVE_DOUBLE, 0);
-  m.particle_contacts = Series(sg, "particle_contacts", H5T_NATIVE_INT64, 0);
-  m.wall_contacts = Series(sg, "wall_contacts", H5T_NATIVE_INT64, 0);
-  Handle wg = group(sg, "walls");
-  for (const auto& name : info.wall_names) {
-    Handle w = group(wg.get(), name);
-    m.wall_force.emplace_back(w.get(), "force_n", H5T_NATIVE_DOUBLE, 3);
-    m.wall_torque.emplace_back(w.get(), "torque_nm", H5T_NATIVE_DOUBLE, 3);
+RunWriter::RunWriter(ResumeTag, const std::filesystem::path& out_dir, const std::string& config_file,
+                     const RunInfo& info, const std::string& writer_state)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.out_dir = out_dir;
+  m.info = info;
+  m.config_file = config_file;
+  m.existing = true;
+  m.partial = out_dir / "run.h5.partial";
+  m.final_h5 = out_dir / "run.h5";
+  state::Reader r(writer_state, (out_dir / kCheckpointFileName).string());
+  writer_fields(r, m);
+  r.field("table_rows", m.resumed_table_rows);
+  // A run stopped by a signal finished its file as run.h5 (status
+  // "interrupted"): it goes on as the partial file again.
+  if (!std::filesystem::exists(m.partial) && std::filesystem::exists(m.final_h5))
+    std::filesystem::rename(m.final_h5, m.partial);
+  for (const char* stale : {"run.h5", "run.xdmf", "summary.json"}) std::filesystem::remove(out_dir / stale);
+  if (!std::filesystem::exists(m.partial))
+    throw InputError(m.partial.string(), "", "", "missing: the run's output to resume is not in " + out_dir.string());
+  {
+    // The partial file must open before anything is changed in it.
+    H5E_BEGIN_TRY { m.file = Handle(H5Fopen(m.partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose); }
+    H5E_END_TRY;
+    if (m.file.get() < 0)
+      throw InputError(m.partial.string(), "", "", "does not open as HDF5: the output was damaged, the run cannot be resumed");
   }
-  m.snapshots_group = group(root, "snapshots");
+  const hid_t root = m.file.get();
+  attr_string(root, "status", "running");
+  attr_string(root, "resumed_command_line", info.command_line);
+  attr_int64(root, "threads", info.threads);
+  m.open_layout();
+  // What the run wrote after its checkpoint is written again by the resumed run.
+  for (Series* x : m.all_series()) x->truncate(m.rows);
+  for (std::size_t k = m.snapshots.size(); H5Lexists(m.snapshots_group.get(), snapshot_name(k).c_str(), H5P_DEFAULT) > 0; ++k)
+    check(H5Ldelete(m.snapshots_group.get(), snapshot_name(k).c_str(), H5P_DEFAULT), "delete snapshot " + snapshot_name(k));
+  if (H5Lexists(root, "xdmf", H5P_DEFAULT) > 0) check(H5Ldelete(root, "xdmf", H5P_DEFAULT), "delete /xdmf");
 }
 
 RunWriter::~RunWriter() = default;  // Impl's handles close the file; run.h5.partial stays.
@@ -352,11 +462,18 @@ void RunWriter::append_series(const SeriesSample& s) {
 
 int RunWriter::add_table(const std::string& group_name, const std::vector<Column>& columns) {
   Impl& m = *impl_;
-  Handle g = group(m.file.get(), group_name);
+  Handle g = group(m.file.get(), group_name, m.existing);
   Impl::Table t;
   for (const Column& c : columns) {
-    t.columns.emplace_back(g.get(), c.name, H5T_NATIVE_DOUBLE, static_cast<hsize_t>(c.width));
+    t.columns.emplace_back(g.get(), c.name, H5T_NATIVE_DOUBLE, static_cast<hsize_t>(c.width), m.existing);
     t.widths.push_back(static_cast<hsize_t>(c.width));
+  }
+  if (m.existing) {
+    if (m.tables.size() >= m.resumed_table_rows.size())
+      throw state::MismatchError("the checkpoint's writer has " + std::to_string(m.resumed_table_rows.size()) +
+                                 " tables; the resumed run adds more");
+    t.rows = m.resumed_table_rows[m.tables.size()];
+    for (Series& c : t.columns) c.truncate(t.rows);
   }
   m.tables.push_back(std::move(t));
   return static_cast<int>(m.tables.size() - 1);
@@ -421,8 +538,11 @@ void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles
 void RunWriter::finish(const RunSummary& s) {
   Impl& m = *impl_;
   if (m.finished) throw std::logic_error("RunWriter::finish called twice");
-  if (s.status != "completed" && s.status != "interrupted")
-    throw std::invalid_argument("RunWriter::finish: status '" + s.status + "' is not completed or interrupted");
+  // The run loop's outcomes (run/run_loop.hpp): a run that stopped itself
+  // (escaped spheres, a failed drop) still gets its file and its summary.
+  if (s.status != "completed" && s.status != "interrupted" && s.status != "escaped" && s.status.rfind("failed: ", 0) != 0)
+    throw std::invalid_argument("RunWriter::finish: status '" + s.status +
+                                "' is not completed, interrupted, escaped or failed: <why>");
   const hid_t root = m.file.get();
   attr_double(root, "wall_seconds", s.wall_seconds);
   attr_double(root, "simulated_seconds", s.simulated_seconds);

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/state_archive.hpp"
 #include "core/diagnostics.hpp"
 #include "core/particles.hpp"
 #include "core/scene_config.hpp"
@@ -39,7 +40,7 @@ struct RunSummary {
   double simulated_seconds = 0.0;
   std::int64_t steps = 0;
   double particle_steps_per_s = 0.0;
-  std::string status = "completed";   // "completed" | "interrupted"
+  std::string status = "completed";   // "completed", "interrupted", "escaped", "failed: <why>"
   nlohmann::json extra = nlohmann::json::object();  // merged into summary.json's top level
 };
 
@@ -53,8 +54,19 @@ public:
   // The same for any config: its file name and its text (as stored).
   RunWriter(const std::filesystem::path& out_dir, const std::string& config_file, const std::string& config_text,
             const RunInfo& info);
+  // Resumes the writer of a run from its checkpoint (writer_state, from
+  // save_state): reopens run.h5.partial (or the run.h5 of a run stopped by a
+  // signal), drops the series rows, table rows and snapshots written after
+  // the checkpoint (the resumed run writes them again) and goes on. Tables
+  // are added again with add_table, in the same order. Throws InputError
+  // when the file is missing or does not open.
+  struct ResumeTag {};
+  RunWriter(ResumeTag, const std::filesystem::path& out_dir, const std::string& config_file, const RunInfo& info,
+            const std::string& writer_state);
   // Without finish(): closes the file and leaves run.h5.partial.
   ~RunWriter();
+  // The rows and snapshots written so far (for a checkpoint; flush() first).
+  void save_state(state::Writer& w) const;
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
 

@@ -258,6 +258,37 @@ double Rig::effective_vertical_weight_n() const {
   return k::norm(impl_->gravity) * (c.hub_mass_kg + c.arm_com_fraction * c.arm_mass_kg);
 }
 
+namespace {
+// The rig's fields but its joints (which Bullet holds: set through its setters).
+template <class Archive, class Impl>
+void rig_fields(Archive& ar, Impl& m) {
+  ar.field("held", m.held); ar.field("hold_q_arm", m.hold_q_arm);
+  ar.field("load_force_n", m.load_force_n); ar.field("load_torque_nm", m.load_torque_nm);
+  ar.field("steps", m.steps); ar.field("hub", m.hub);
+  ar.field("arm_com_m", m.arm_com_m); ar.field("accel_velocity_mps", m.accel_velocity_mps);
+  ar.field("accel_vertical_mps2", m.accel_vertical_mps2); ar.field("motor_torque_nm", m.motor_torque_nm);
+  ar.field("motor_work_j", m.motor_work_j); ar.field("load_work_j", m.load_work_j); ar.field("pin_work_j", m.pin_work_j);
+}
+}  // namespace
+
+void Rig::save_state(state::Writer& w) const {
+  const Impl& m = *impl_;
+  const double joints[4] = {m.q_arm(), m.q_hub(), m.qd_arm(), m.qd_hub()};
+  w.field("joints", joints);
+  rig_fields(w, m);
+}
+
+void Rig::load_state(state::Reader& r) {
+  Impl& m = *impl_;
+  double joints[4];
+  r.field("joints", joints);
+  m.body->setJointPos(kArm, joints[0]);
+  m.body->setJointPos(kHub, joints[1]);
+  m.body->setJointVel(kArm, joints[2]);
+  m.body->setJointVel(kHub, joints[3]);
+  rig_fields(r, m);
+}
+
 double Rig::time_s() const { return double(impl_->steps) * impl_->cfg.step_s; }
 std::int64_t Rig::steps() const { return impl_->steps; }
 const RigConfig& Rig::config() const { return impl_->cfg; }

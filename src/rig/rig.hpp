@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "common/state_archive.hpp"
 #include "pfw/kernels/vec3.hpp"
 
 namespace pfw::rig {
@@ -153,6 +154,13 @@ class Rig {
   double time_s() const;  // steps taken x step_s
   std::int64_t steps() const;
   const RigConfig& config() const;
+  // The rig's state (common/state_archive.hpp): the two joints' angles and
+  // rates (all of a fixed-base multibody's state in Bullet: no contacts, no
+  // warm-started constraints, no sleeping), the pin, the load and the
+  // running works. A rig built from the same config and given it steps on
+  // bit for bit.
+  void save_state(state::Writer& w) const;
+  void load_state(state::Reader& r);
 
  private:
   struct Impl;

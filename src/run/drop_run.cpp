@@ -49,7 +49,18 @@ nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::System
 // the wheel's, its snapshot also flushes the sensor rows gathered since.
 class DropSteps : public SteppedRun {
 public:
-  DropSteps(wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg, io::RunWriter& w) : drop_(drop) {
+  // The run's state: the drop's, the sensor rows already in the file and the
+  // energy at the start (the balance's reference).
+  template <class Archive, class Drop, class Rows, class Energy>
+  static void state_fields(Archive& ar, Drop& drop, Rows& sensor_rows, Energy& start_energy) {
+    ar.object("drop", drop);
+    ar.field("sensor_rows", sensor_rows);
+    ar.field("start_energy", start_energy);
+  }
+  // resumed: the sensor rows and start energy of a run restored from a checkpoint.
+  DropSteps(wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg, io::RunWriter& w,
+            const std::optional<std::pair<std::size_t, wheel::SystemEnergy>>& resumed)
+      : drop_(drop) {
     const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
     sensors_ = w.add_table("sensors", {{"time_s"}, {"accel_arm_mps2"}, {"accel_record_mps2"}, {"accel_centre_mps2"},
                                        {"wheel_angle_rad"}, {"wheel_speed_rpm"}, {"pad_force_n"},
@@ -61,8 +72,14 @@ public:
     for (double a : cfg.drop.radius_probe_angles_deg) probes += (probes.empty() ? "" : ", ") + format_number(a);
     w.set_attribute("radius_probe_angles_deg", "[" + probes + "]");
     w.set_attribute("phase_codes", "0 hold, 1 fall, 2 contact, 3 done");
-    e0_ = drop_.energy();
+    if (resumed) {
+      sensor_rows_ = resumed->first;
+      e0_ = resumed->second;
+    } else {
+      e0_ = drop_.energy();
+    }
   }
+  void save_state(state::Writer& w) const override { state_fields(w, drop_, sensor_rows_, e0_); }
   const wheel::SystemEnergy& start_energy() const { return e0_; }
 
   void step() override { drop_.step(); }
@@ -128,11 +145,29 @@ ident::Record virtual_record(const wheel::RollingDrop& drop, const wheel::WheelR
   return rec;
 }
 
-DropRun::DropRun(RunRequest request)
-    : request_(std::move(request)), cfg_(io::load_wheel_config(request_.config_file, request_.overrides)) {
+DropRun::DropRun(RunRequest request) : request_(std::move(request)) {
+  if (!request_.resume_dir.empty()) {
+    out_ = request_.resume_dir;
+    resumed_ = io::read_checkpoint(out_ / io::kCheckpointFileName);
+    if (resumed_->kind != "drop")
+      throw InputError((out_ / io::kCheckpointFileName).string(), "kind", resumed_->kind,
+                       "not a drop test's checkpoint");
+    cfg_ = io::load_wheel_config_text(resumed_->config_text, resumed_->config_file);
+  } else {
+    cfg_ = io::load_wheel_config(request_.config_file, request_.overrides);
+    out_ = output_dir(request_.config_file, request_.out_dir);
+  }
   threads_ = set_threads(request_.threads);
   drop_ = std::make_unique<wheel::RollingDrop>(cfg_);
-  out_ = output_dir(request_.config_file, request_.out_dir);
+  if (resumed_) {  // before anything is written: a checkpoint that does not fit stops here
+    try {
+      state::Reader r(resumed_->run_state, (out_ / io::kCheckpointFileName).string());
+      DropSteps::state_fields(r, *drop_, resumed_sensor_rows_, resumed_start_energy_);
+    } catch (const state::MismatchError& e) {
+      throw InputError((out_ / io::kCheckpointFileName).string(), "", "",
+                       std::string("does not fit the run it names: ") + e.what());
+    }
+  }
 }
 
 DropRun::~DropRun() = default;
@@ -140,10 +175,19 @@ DropRun::~DropRun() = default;
 DropRunResult DropRun::execute() {
   wheel::RollingDrop& drop = *drop_;
   const Simulation& sim = drop.sim();
-  io::RunWriter writer(out_, cfg_.source_file, cfg_.source_text,
-                       run_info(sim, drop.model().time_step.rayleigh_time_s, threads_, request_.command_line));
-  DropSteps steps(drop, cfg_, writer);
-  const LoopOutcome loop = run_loop(steps, writer, cfg_.output, request_.quiet);
+  const io::RunInfo info = run_info(sim, drop.model().time_step.rayleigh_time_s, threads_, request_.command_line);
+  std::unique_ptr<io::RunWriter> writer_ptr =
+      resumed_ ? std::make_unique<io::RunWriter>(io::RunWriter::ResumeTag{}, out_, cfg_.source_file, info,
+                                                 resumed_->writer_state)
+               : std::make_unique<io::RunWriter>(out_, cfg_.source_file, cfg_.source_text, info);
+  io::RunWriter& writer = *writer_ptr;
+  std::optional<std::pair<std::size_t, wheel::SystemEnergy>> restored;
+  if (resumed_) restored.emplace(resumed_sensor_rows_, resumed_start_energy_);
+  DropSteps steps(drop, cfg_, writer, restored);
+  const CheckpointPlan plan{out_ / io::kCheckpointFileName, cfg_.output.checkpoint_every_s, "drop", cfg_.source_file,
+                            cfg_.source_text};
+  const LoopOutcome loop = run_loop(steps, writer, cfg_.output, request_.quiet, plan,
+                                    resumed_ ? std::optional<std::string>(resumed_->loop_state) : std::nullopt);
 
   DropRunResult r;
   r.escaped = drop.escaped();
@@ -186,10 +230,7 @@ DropRunResult DropRun::execute() {
                {"stage_seconds_by_phase", stage_seconds_by_phase_json(drop)}};
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
   writer.finish(sum);
-  r.exit_code = loop.completed()     ? kExitOk
-                : loop.interrupted() ? kExitInterrupted
-                : loop.status == "escaped" ? kExitEscaped
-                                           : kExitFailure;
+  r.exit_code = loop.completed() ? kExitOk : loop.interrupted() ? kExitInterrupted : kExitRunStopped;
   return r;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ident/identify.hpp"
+#include "io/checkpoint.hpp"
 #include "ident/record.hpp"
 #include "run/run_context.hpp"
 #include "run/scene_run.hpp"
@@ -17,8 +18,9 @@
 
 namespace pfw::run {
 
-// Exit status of a run stopped because spheres left the carcass.
-inline constexpr int kExitEscaped = 3;
+// Exit status of a run that stopped itself: spheres left the carcass, or the
+// drop failed (the wheel never reached the pad); its summary.json says which.
+inline constexpr int kExitRunStopped = 3;
 
 struct DropRunResult : RunResult {
   std::optional<ident::IdentResult> identified;  // none when the record has no full window
@@ -36,7 +38,8 @@ class DropRun {
 public:
   // Loads the config and builds the wheel; throws InputError on bad input,
   // including what only shows once the pieces meet (the fill fits, the step
-  // is stable): nothing is written before.
+  // is stable): nothing is written before. With request.resume_dir: the
+  // config and the state come from that folder's checkpoint.
   explicit DropRun(RunRequest request);
   ~DropRun();
   const wheel::WheelRunConfig& config() const { return cfg_; }
@@ -51,6 +54,9 @@ private:
   int threads_ = 0;
   std::unique_ptr<wheel::RollingDrop> drop_;
   std::filesystem::path out_;
+  std::optional<io::Checkpoint> resumed_;  // the checkpoint a resumed run goes on from
+  std::size_t resumed_sensor_rows_ = 0;
+  wheel::SystemEnergy resumed_start_energy_;
 };
 
 }  // namespace pfw::run

@@ -54,6 +54,10 @@ struct RunRequest {
   int threads = 0;                     // <= 0: OpenMP's default
   bool quiet = false;                  // no progress line
   std::string command_line;            // stored in run.h5
+  // Non-empty: resume the run in this folder from its checkpoint (the
+  // config, its overrides and the kind of run come from the checkpoint;
+  // config_file and overrides must be empty).
+  std::string resume_dir;
 };
 
 }  // namespace pfw::run

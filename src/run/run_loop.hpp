@@ -6,7 +6,11 @@
 // start and the end; it draws the progress line. What a kind of run writes
 // in its series and snapshots, and what it steps, is the SteppedRun's.
 #include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <string>
+
+#include "common/state_archive.hpp"
 
 #include "core/scene_config.hpp"
 #include "io/run_writer.hpp"
@@ -26,6 +30,19 @@ public:
   virtual double end_time_s() const = 0;  // at most; for progress and ETA
   virtual void write_series(io::RunWriter& w) = 0;    // a row of every series
   virtual void write_snapshot(io::RunWriter& w) = 0;  // a snapshot (and the rows buffered since the last)
+  // Everything the run would need to go on bit for bit (its model and its
+  // own counters), for checkpoints (common/state_archive.hpp). A resumed
+  // run is built from its checkpoint by its owner (DropRun, SceneRun)
+  // before the loop starts.
+  virtual void save_state(state::Writer& w) const = 0;
+};
+
+// Checkpoints of a run (io/checkpoint.hpp): where, how often, and the facts
+// that let `pfwheel run --resume` rebuild the run.
+struct CheckpointPlan {
+  std::filesystem::path file;  // empty: no checkpoints
+  double every_s = 0;          // simulated time between checkpoints, s; 0: at stop signals only
+  std::string kind, config_file, config_text;
 };
 
 struct LoopOutcome {
@@ -33,11 +50,17 @@ struct LoopOutcome {
   // "failed: <why>" when a step threw std::runtime_error.
   std::string status = "completed";
   double wall_s = 0;
+  std::int64_t checkpoints = 0;  // written by this loop
   bool completed() const { return status == "completed"; }
   bool interrupted() const { return status == "interrupted"; }
   bool failed() const { return status.rfind("failed", 0) == 0; }
 };
 
-LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig& output, bool quiet);
+// resumed_loop_state: a checkpoint's loop_state, for a run whose state (and
+// writer) were restored from it: the loop goes on where that one stood (no
+// rows or snapshot at the start; the wall time before it counts in wall_s).
+LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig& output, bool quiet,
+                     const CheckpointPlan& checkpoints = {},
+                     const std::optional<std::string>& resumed_loop_state = std::nullopt);
 
 }  // namespace pfw::run

@@ -11,9 +11,11 @@
 
 namespace pfw::run {
 
-LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides) {
+LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides,
+                       const std::string* config_text) {
   LoadedScene out;
-  out.config = io::load_scene_config(config_file, overrides);
+  out.config = config_text ? io::load_scene_config_text(*config_text, config_file, overrides)
+                           : io::load_scene_config(config_file, overrides);
   std::vector<TriangleMesh> meshes;
   for (const WallConfig& w : out.config.walls)
     if (w.kind == WallKind::mesh) meshes.push_back(io::read_stl(w.mesh_file, w.mesh_scale));
@@ -37,6 +39,7 @@ public:
   double end_time_s() const override { return static_cast<double>(total_steps_) * sim_.step_s(); }
   void write_series(io::RunWriter& w) override { w.append_series(sim_.sample()); }
   void write_snapshot(io::RunWriter& w) override { w.write_snapshot(sim_.steps_done(), sim_.time_s(), sim_.particles()); }
+  void save_state(state::Writer& w) const override { w.object("dem", sim_); }
 
 private:
   Simulation& sim_;
@@ -45,10 +48,31 @@ private:
 
 }  // namespace
 
+namespace {
+std::optional<io::Checkpoint> scene_checkpoint(const RunRequest& req) {
+  if (req.resume_dir.empty()) return std::nullopt;
+  const std::filesystem::path file = std::filesystem::path(req.resume_dir) / io::kCheckpointFileName;
+  io::Checkpoint c = io::read_checkpoint(file);
+  if (c.kind != "scene") throw InputError(file.string(), "kind", c.kind, "not a scene run's checkpoint");
+  return c;
+}
+}  // namespace
+
 SceneRun::SceneRun(RunRequest request)
-    : request_(std::move(request)), loaded_(load_scene(request_.config_file, request_.overrides)) {
+    : request_(std::move(request)), resumed_(scene_checkpoint(request_)),
+      loaded_(resumed_ ? load_scene(resumed_->config_file, {}, &resumed_->config_text)
+                       : load_scene(request_.config_file, request_.overrides)) {
   threads_ = set_threads(request_.threads);
-  out_ = output_dir(request_.config_file, request_.out_dir);
+  out_ = resumed_ ? std::filesystem::path(request_.resume_dir) : output_dir(request_.config_file, request_.out_dir);
+  if (resumed_) {  // before anything is written: a checkpoint that does not fit stops here
+    const std::string file = (out_ / io::kCheckpointFileName).string();
+    try {
+      state::Reader r(resumed_->run_state, file);
+      r.object("dem", *loaded_.scene.sim);
+    } catch (const state::MismatchError& e) {
+      throw InputError(file, "", "", std::string("does not fit the run it names: ") + e.what());
+    }
+  }
   total_steps_ =
       static_cast<std::int64_t>(std::ceil(loaded_.config.time.duration_s / loaded_.scene.sim->step_s() - 1e-9));
 }
@@ -56,9 +80,17 @@ SceneRun::SceneRun(RunRequest request)
 RunResult SceneRun::execute() {
   Simulation& sim = *loaded_.scene.sim;
   const SceneConfig& cfg = loaded_.config;
-  io::RunWriter writer(out_, cfg, run_info(sim, loaded_.scene.time_step.rayleigh_time_s, threads_, request_.command_line));
+  const io::RunInfo info = run_info(sim, loaded_.scene.time_step.rayleigh_time_s, threads_, request_.command_line);
+  std::unique_ptr<io::RunWriter> writer_ptr =
+      resumed_ ? std::make_unique<io::RunWriter>(io::RunWriter::ResumeTag{}, out_, cfg.source_file, info,
+                                                 resumed_->writer_state)
+               : std::make_unique<io::RunWriter>(out_, cfg, info);
+  io::RunWriter& writer = *writer_ptr;
   SceneSteps steps(sim, total_steps_);
-  const LoopOutcome loop = run_loop(steps, writer, cfg.output, request_.quiet);
+  const CheckpointPlan plan{out_ / io::kCheckpointFileName, cfg.output.checkpoint_every_s, "scene", cfg.source_file,
+                            cfg.source_text};
+  const LoopOutcome loop = run_loop(steps, writer, cfg.output, request_.quiet, plan,
+                                    resumed_ ? std::optional<std::string>(resumed_->loop_state) : std::nullopt);
   RunResult r;
   io::RunSummary& sum = r.summary;
   const std::int64_t s = sim.steps_done();

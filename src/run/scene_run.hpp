@@ -4,11 +4,13 @@
 // bad input, before any output), then run it through the run loop, writing
 // OUT/run.h5, run.xdmf and summary.json.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/scene.hpp"
 #include "core/scene_config.hpp"
+#include "io/checkpoint.hpp"
 #include "io/run_writer.hpp"
 #include "run/run_context.hpp"
 
@@ -21,7 +23,10 @@ struct LoadedScene {
 
 // Everything that can fail on bad input happens here, before any output
 // (also what `pfwheel bench` runs on).
-LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides);
+// config_text: the config's text already in memory (a checkpoint's), read
+// as if it were config_file's.
+LoadedScene load_scene(const std::string& config_file, const std::vector<std::string>& overrides,
+                       const std::string* config_text = nullptr);
 
 struct RunResult {
   io::RunSummary summary;  // as written to summary.json
@@ -31,6 +36,8 @@ struct RunResult {
 class SceneRun {
 public:
   // Loads and builds; throws InputError on bad input (nothing written yet).
+  // With request.resume_dir: the config and the state come from that
+  // folder's checkpoint.
   explicit SceneRun(RunRequest request);
   const LoadedScene& scene() const { return loaded_; }
   const Simulation& sim() const { return *loaded_.scene.sim; }
@@ -42,6 +49,7 @@ public:
 
 private:
   RunRequest request_;
+  std::optional<io::Checkpoint> resumed_;  // before loaded_: a resumed run loads its config from it
   LoadedScene loaded_;
   int threads_ = 0;
   std::filesystem::path out_;

@@ -93,8 +93,23 @@ public:
   CarcassEnergy energy() const;
   const std::vector<double>& link_tensions() const { return net_.tensions(); }
   const CarcassMesh& mesh() const { return mesh_; }
+  // The carcass's state (common/state_archive.hpp): the net, the contact
+  // histories, the pad and the loads of the last evaluation.
+  void save_state(state::Writer& w) const { state_fields(w, *this); }
+  void load_state(state::Reader& r) { state_fields(r, *this); }
 
 private:
+  template <class Archive, class Self>
+  static void state_fields(Archive& ar, Self& s) {
+    ar.object("net", s.net_);
+    ar.field("pad_hist", s.pad_hist_); ar.field("rim_hist", s.rim_hist_);
+    ar.field("pad_touch", s.pad_touch_); ar.field("rim_touch", s.rim_touch_);
+    ar.field("sub_pose", s.sub_pose_); ar.field("pad", s.pad_);
+    ar.field("rim_force_n", s.rim_force_n_); ar.field("rim_torque_nm", s.rim_torque_nm_);
+    ar.field("pad_force_n", s.pad_force_n_); ar.field("pad_contacts", s.pad_contacts_);
+    ar.field("contact_elastic_j", s.contact_elastic_j_); ar.field("contact_dissipated_j", s.contact_dissipated_j_);
+    ar.field("contact_stiffness_work_j", s.contact_stiffness_work_j_);
+  }
   void contacts(const std::vector<k::Vec3>& x, const std::vector<k::Vec3>& v, std::vector<k::Vec3>& f, double dt_s);
 
   CarcassMesh mesh_;

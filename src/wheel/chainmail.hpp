@@ -9,6 +9,7 @@
 #include <functional>
 #include <vector>
 
+#include "common/state_archive.hpp"
 #include "pfw/kernels/vec3.hpp"
 
 namespace pfw::wheel {
@@ -74,8 +75,23 @@ public:
   double potential_energy_j(k::Vec3 gravity_mps2) const;  // -m g . x over the free nodes
   // For static solutions by dynamic relaxation (kinetic damping).
   void zero_velocities() { for (k::Vec3& v : v_) v = {}; }
+  // The net's state (common/state_archive.hpp): nodes, forces and the
+  // running integrals; its links and masses come from the config.
+  void save_state(state::Writer& w) const { state_fields(w, *this); }
+  void load_state(state::Reader& r) { state_fields(r, *this); }
 
 private:
+  template <class Archive, class Self>
+  static void state_fields(Archive& ar, Self& s) {
+    std::uint64_t nodes = s.x_.size();
+    ar.field("nodes", nodes);
+    if (nodes != s.x_.size()) throw state::MismatchError("the saved net has " + std::to_string(nodes) + " nodes");
+    ar.field("x_m", s.x_); ar.field("v_mps", s.v_); ar.field("f_n", s.f_); ar.field("ext_n", s.ext_);
+    ar.field("fixed", s.fixed_); ar.field("tension_n", s.tension_);
+    ar.field("elastic_j", s.elastic_j_); ar.field("dissipated_j", s.dissipated_j_);
+    ar.field("damping_power_w", s.damping_power_w_); ar.field("damping_power_before_w", s.damping_power_before_w_);
+    ar.field("forces_ready", s.forces_ready_);
+  }
   void compute_forces(k::Vec3 gravity_mps2, double dt_s);
 
   std::vector<k::Vec3> x_, v_, f_, ext_;

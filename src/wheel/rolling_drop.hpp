@@ -43,6 +43,16 @@ struct SensorSample {
   double pad_force_n = 0;         // vertical force of the pad on the carcass
   std::vector<double> carcass_radius_m;  // at DropConfig::radius_probe_angles_deg
   int phase = 0;                  // DropPhase
+  void save_state(state::Writer& w) const { state_fields(w, *this); }
+  void load_state(state::Reader& r) { state_fields(r, *this); }
+  template <class Archive, class Self>
+  static void state_fields(Archive& ar, Self& s) {
+    ar.field("time_s", s.time_s); ar.field("accel_arm_mps2", s.accel_arm_mps2);
+    ar.field("accel_record_mps2", s.accel_record_mps2); ar.field("accel_centre_mps2", s.accel_centre_mps2);
+    ar.field("wheel_angle_rad", s.wheel_angle_rad); ar.field("wheel_speed_rpm", s.wheel_speed_rpm);
+    ar.field("pad_force_n", s.pad_force_n); ar.field("carcass_radius_m", s.carcass_radius_m);
+    ar.field("phase", s.phase);
+  }
 };
 
 // Energy of the whole system, J: spheres, carcass, rig; and the work of the
@@ -109,8 +119,31 @@ public:
   // Indexed by DropPhase (the phase a step began in).
   const std::array<DropStageTiming, 4>& timing() const { return timing_; }
   DropStageTiming timing_total() const;
+  // The whole test's state (common/state_archive.hpp): the DEM, the
+  // carcass, the rig, the sequence and the sensors with their filters. A
+  // RollingDrop built from the same config and given it goes on bit for bit
+  // as the saved one would have (the saved spun-up state and the
+  // checkpoints of src/io/checkpoint.hpp). The stage timings travel with it
+  // (wall-clock figures, no result depends on them).
+  void save_state(state::Writer& w) const { state_fields(w, *this); }
+  void load_state(state::Reader& r) { state_fields(r, *this); }
 
 private:
+  template <class Archive, class Self>
+  static void state_fields(Archive& ar, Self& s) {
+    ar.object("dem", *s.model_.sim);
+    ar.object("carcass", *s.model_.carcass);
+    ar.object("rig", s.rig_);
+    ar.field("pose", s.pose_); ar.field("pad", s.pad_); ar.field("phase", s.phase_);
+    ar.field("release_s", s.release_s_); ar.field("impact_s", s.impact_s_);
+    ar.field("escaped", s.escaped_); ar.field("steady_reached", s.steady_reached_);
+    ar.field("window_sum_j", s.window_sum_j_); ar.field("last_window_mean_j", s.last_window_mean_j_);
+    ar.field("window_count", s.window_count_); ar.field("window_start_s", s.window_start_s_);
+    ar.field("aa_state", s.aa_state_); ar.field("samples", s.samples_);
+    ar.field("accel_arm_mps2", s.accel_arm_mps2_); ar.field("accel_record_mps2", s.accel_record_mps2_);
+    ar.field("accel_centre_mps2", s.accel_centre_mps2_);
+    ar.field("timing", s.timing_);
+  }
   void sample_sensors();
   void check_escapes();
   void update_phase();

@@ -8,3 +8,8 @@ add_test(NAME cli.drop_small
          COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_drop_small.py)
 set_tests_properties(cli.drop_small PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;wheel" TIMEOUT 600)
+# Checkpoints and --resume: stopped, killed and resumed runs against whole ones (about a minute on 2 cores).
+add_test(NAME cli.resume
+         COMMAND ${PFW_PYTHON} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.py)
+set_tests_properties(cli.resume PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;reliability" TIMEOUT 600)

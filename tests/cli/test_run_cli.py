@@ -138,3 +138,19 @@ def test_version_and_help():
     for sub in ("run", "bench", "identify", "diagnose"):
         h = run([sub, "--help"])
         assert h.returncode == 0 and "Usage" in h.stdout, sub
+
+
+def test_a_drop_that_fails_ends_with_exit_3_and_a_summary_that_says_why(tmp_path):
+    """The wheel cannot reach the pad in 0.02 s from 6 in: the run stops
+    itself (exit 3, not an internal error) and still writes its file and a
+    summary with the reason."""
+    out = tmp_path / "drop"
+    drop = os.path.join(SRC, "configs", "rdt", "small.yaml")
+    r = run(["run", drop, "--out", str(out), "--quiet", "--threads", "2", "--set", "fill.fill_pct=30",
+             "--set", "wheel_test.spin_min_s=0.05", "--set", "wheel_test.spin_max_s=0.1",
+             "--set", "wheel_test.max_fall_s=0.02"])
+    assert r.returncode == 3, r.stderr
+    assert "did not reach the pad" in r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"].startswith("failed: ") and "max_fall_s" in s["status"]
+    assert (out / "run.h5").exists() and not (out / "run.h5.partial").exists()

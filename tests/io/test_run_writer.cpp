@@ -211,7 +211,7 @@ TEST(RunWriter, MisuseIsAnInternalError) {
   s.wall_loads.pop_back();
   EXPECT_THROW(w.append_series(s), std::invalid_argument);
   RunSummary bad;
-  bad.status = "done";
+  bad.status = "done";  // not an outcome of the run loop
   EXPECT_THROW(w.finish(bad), std::invalid_argument);
   w.finish(RunSummary{});
   EXPECT_THROW(w.finish(RunSummary{}), std::logic_error);

@@ -1,0 +1,126 @@
+#include "io/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include "common/atomic_file.hpp"
+#include "common/input_error.hpp"
+#include "common/state_archive.hpp"
+#include "pfw/version.hpp"
+
+namespace pfw::io {
+
+namespace {
+
+constexpr char kMagic[] = "pfwheel checkpoint\n";
+constexpr std::uint32_t kFormat = 1;
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <class Archive, class C>
+void checkpoint_fields(Archive& ar, C& c) {
+  ar.field("kind", c.kind);
+  ar.field("code_version", c.code_version);
+  ar.field("config_file", c.config_file);
+  ar.field("config_text", c.config_text);
+  ar.field("step", c.step);
+  ar.field("time_s", c.time_s);
+  ar.field("writer_state", c.writer_state);
+  ar.field("loop_state", c.loop_state);
+  ar.field("run_state", c.run_state);
+}
+
+// Writes all of `data` to fd, or throws with errno's reason.
+void write_all(int fd, const std::string& data, const std::filesystem::path& file) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("cannot write the checkpoint " + file.string() + ": " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
+  state::Writer w;
+  checkpoint_fields(w, c);
+  std::string data(kMagic);
+  data.append(reinterpret_cast<const char*>(&kFormat), sizeof kFormat);
+  data += w.bytes();
+  const std::uint64_t sum = fnv1a64(w.bytes());
+  data.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+
+  const std::filesystem::path tmp = temp_path_for(file);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot create the checkpoint " + tmp.string() + ": " + std::strerror(errno));
+  try {
+    write_all(fd, data, tmp);
+    // On disk before the rename: a crash after it must find the new data.
+    if (::fsync(fd) != 0)
+      throw std::runtime_error("cannot flush the checkpoint " + tmp.string() + ": " + std::strerror(errno));
+  } catch (...) {
+    ::close(fd);
+    std::filesystem::remove(tmp);
+    throw;
+  }
+  ::close(fd);
+  publish(tmp, file);
+  // The rename itself reaches the disk with the folder's entry.
+  if (const int dir = ::open(file.parent_path().empty() ? "." : file.parent_path().c_str(), O_RDONLY | O_CLOEXEC);
+      dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(name, "", "", "no checkpoint here (a run writes one every output.checkpoint_every_s "
+                                          "and when stopped by SIGINT/SIGTERM)");
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t head = sizeof kMagic - 1 + sizeof kFormat;
+  if (data.size() < head + 8 || data.compare(0, sizeof kMagic - 1, kMagic) != 0)
+    throw InputError(name, "", "", "not a pfwheel checkpoint");
+  std::uint32_t format = 0;
+  std::memcpy(&format, data.data() + sizeof kMagic - 1, sizeof format);
+  if (format != kFormat)
+    throw InputError(name, "format", std::to_string(format),
+                     "this pfwheel reads checkpoint format " + std::to_string(kFormat));
+  const std::string body = data.substr(head, data.size() - head - 8);
+  std::uint64_t sum = 0;
+  std::memcpy(&sum, data.data() + data.size() - 8, sizeof sum);
+  if (sum != fnv1a64(body)) throw InputError(name, "checksum", "", "the checkpoint is damaged (its checksum fails)");
+  Checkpoint c;
+  try {
+    state::Reader r(body, name);
+    checkpoint_fields(r, c);
+    if (!r.at_end()) throw state::MismatchError(name + ": data after the last field");
+  } catch (const state::MismatchError& e) {
+    throw InputError(name, "", "", std::string("unreadable checkpoint: ") + e.what());
+  }
+  if (c.code_version != kVersion)
+    throw InputError(name, "code_version", c.code_version,
+                     std::string("the checkpoint was written by another pfwheel build; this one is ") + kVersion +
+                         " (a resumed run is only bit for bit the same on the build that began it)");
+  return c;
+}
+
+}  // namespace pfw::io

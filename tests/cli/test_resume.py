@@ -1,0 +1,184 @@
+"""Checkpoints and `pfwheel run --resume OUT`, end to end through the binary.
+
+A run stopped by SIGTERM, or killed with SIGKILL at random moments and
+resumed each time, must end with the outputs of the run that was never
+stopped: record.csv byte for byte, every dataset of run.h5 bit for bit, and
+the identified model of summary.json. Only the facts of the sessions differ
+(wall times, command lines, thread counts). Run by ctest with PFWHEEL set to
+the binary and Debian's /usr/bin/python3.
+"""
+import json
+import os
+import random
+import signal
+import subprocess
+import time
+
+import h5py
+import pytest
+
+PFWHEEL = os.environ.get("PFWHEEL", "pfwheel")
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DROP = os.path.join(SRC, "configs", "rdt", "small.yaml")
+DRUM = os.path.join(SRC, "configs", "drum_small.yaml")
+ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
+CHECKPOINT = "checkpoint.pfwstate"
+
+# A short drop of the reduced wheel (about 5 s on 2 cores): a 30 % fill, the
+# hold cut to one revolution, a 1 cm drop and 2.1 s after impact (a full
+# identification window), a checkpoint every 0.05 s simulated.
+SHORT_DROP = ["--set", "fill.fill_pct=30", "--set", "wheel_test.spin_min_s=0.05",
+              "--set", "wheel_test.spin_max_s=0.1", "--set", "wheel_test.drop_height_m=0.01",
+              "--set", "wheel_test.after_impact_s=2.1", "--set", "output.checkpoint_every_s=0.05",
+              "--set", "output.snapshot_every_steps=500"]
+SHORT_DRUM = ["--set", "time.duration_s=0.3", "--set", "output.checkpoint_every_s=0.02",
+              "--set", "output.snapshot_every_steps=400", "--set", "output.series_every_steps=10"]
+
+# Root attributes that describe a session, not the run's results.
+SESSION_ATTRS = {"wall_seconds", "particle_steps_per_s", "command_line", "resumed_command_line", "threads"}
+
+
+def run(args, **kw):
+    return subprocess.run([PFWHEEL] + args, capture_output=True, text=True, env=ENV, **kw)
+
+
+def h5_contents(path):
+    """Every dataset's bytes and every attribute but the session's, by path."""
+    out = {}
+    with h5py.File(path) as f:
+        for k, v in f.attrs.items():
+            if k not in SESSION_ATTRS:
+                out["@" + k] = str(v)
+
+        def visit(name, obj):
+            for k, v in obj.attrs.items():
+                out[name + "@" + k] = str(v)
+            if isinstance(obj, h5py.Dataset):
+                out[name] = (obj.dtype.str, obj.shape, obj[()].tobytes())
+        f.visititems(visit)
+    return out
+
+
+def assert_same_outputs(a, b, drop):
+    ha, hb = h5_contents(a / "run.h5"), h5_contents(b / "run.h5")
+    assert sorted(ha) == sorted(hb)
+    differ = [k for k in ha if ha[k] != hb[k]]
+    assert not differ, differ[:10]
+    assert (a / "run.xdmf").read_text() == (b / "run.xdmf").read_text()
+    sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
+    keys = ["status", "steps", "simulated_seconds", "series_rows", "snapshots", "final_energies"]
+    if drop:
+        assert (a / "record.csv").read_bytes() == (b / "record.csv").read_bytes()
+        keys += ["identified", "release_time_s", "impact_time_s", "energy_balance", "neighbour_builds", "escaped"]
+    for k in keys:
+        assert sa[k] == sb[k], k
+    assert not (b / CHECKPOINT).exists()  # a finished run keeps no checkpoint
+
+
+def start(args):
+    return subprocess.Popen([PFWHEEL] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
+
+
+def wait_for(path, timeout_s):
+    deadline = time.time() + timeout_s
+    while not path.exists() and time.time() < deadline:
+        time.sleep(0.02)
+    assert path.exists(), f"no {path} after {timeout_s} s"
+
+
+@pytest.fixture(scope="module")
+def whole_drop(tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole") / "drop"
+    r = run(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_a_drop_stopped_by_sigterm_and_resumed_equals_the_uninterrupted_run(whole_drop, tmp_path):
+    out = tmp_path / "drop"
+    p = start(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP)
+    wait_for(out / CHECKPOINT, 60)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(60) == 130
+    # Stopped: the interrupted run's outputs, and the checkpoint to go on from.
+    assert (out / CHECKPOINT).exists()
+    assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
+    # Resumed on another thread count: results do not depend on it.
+    r = run(["run", "--resume", str(out), "--threads", "1"])
+    assert r.returncode == 0, r.stderr
+    assert "resuming" in r.stdout
+    assert_same_outputs(whole_drop, out, drop=True)
+
+
+def test_a_drop_killed_at_random_moments_and_resumed_each_time_equals_the_uninterrupted_run(whole_drop, tmp_path):
+    """kill -9 at least 10 times, at random moments: during the build, the
+    hold, the fall, the contact, a snapshot or a checkpoint being written.
+    Each time the run is resumed (or begun again when killed before its
+    first checkpoint), until it completes."""
+    seed = int(os.environ.get("PFW_KILL_SEED", "20261218"))
+    rng = random.Random(seed)
+    out = tmp_path / "drop"
+    kills = resumes = restarts = 0
+    while True:
+        if (out / CHECKPOINT).exists():
+            args = ["run", "--resume", str(out), "--quiet", "--threads", "2"]
+            resumes += 1
+        else:
+            args = ["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP
+            restarts += 1
+        p = start(args)
+        if kills < 12:
+            try:
+                p.wait(rng.uniform(0.2, 1.5))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+                kills += 1
+                # Whatever the moment, the checkpoint left is whole (or absent).
+                if (out / CHECKPOINT).exists():
+                    assert (out / CHECKPOINT).read_bytes().startswith(b"pfwheel checkpoint\n")
+                continue
+        rc = p.wait(120)
+        err = p.stderr.read().decode()
+        assert rc == 0, f"seed {seed}: exit {rc} after {kills} kills: {err}"
+        break
+    print(f"seed {seed}: {kills} kills, {resumes} resumes, {restarts} starts")
+    assert kills >= 10
+    assert resumes >= 5, "too few kills came after a checkpoint to test the resume"
+    assert_same_outputs(whole_drop, out, drop=True)
+
+
+def test_a_scene_run_stopped_by_sigint_and_resumed_equals_the_uninterrupted_run(tmp_path):
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    r = run(["run", DRUM, "--out", str(whole), "--quiet", "--threads", "2"] + SHORT_DRUM)
+    assert r.returncode == 0, r.stderr
+    p = start(["run", DRUM, "--out", str(cut), "--quiet", "--threads", "2"] + SHORT_DRUM)
+    wait_for(cut / CHECKPOINT, 60)
+    p.send_signal(signal.SIGINT)
+    assert p.wait(60) == 130
+    r = run(["run", "--resume", str(cut), "--quiet", "--threads", "2"])
+    assert r.returncode == 0, r.stderr
+    assert_same_outputs(whole, cut, drop=False)
+
+
+def test_resume_refuses_what_it_cannot_continue(tmp_path, whole_drop):
+    # A folder without a checkpoint (here: a finished run's).
+    r = run(["run", "--resume", str(whole_drop)])
+    assert r.returncode == 2 and "no checkpoint" in r.stderr, r.stderr
+    # A config beside --resume.
+    r = run(["run", DROP, "--resume", str(whole_drop)])
+    assert r.returncode == 2 and "--resume" in r.stderr, r.stderr
+    # A damaged checkpoint: one byte flipped in the middle.
+    out = tmp_path / "drum"
+    p = start(["run", DRUM, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DRUM)
+    wait_for(out / CHECKPOINT, 60)
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(60) == 130
+    data = bytearray((out / CHECKPOINT).read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (out / CHECKPOINT).write_bytes(bytes(data))
+    before = sorted(x.name for x in out.iterdir())
+    r = run(["run", "--resume", str(out)])
+    assert r.returncode == 2 and "checksum" in r.stderr, r.stderr
+    assert sorted(x.name for x in out.iterdir()) == before  # nothing touched
