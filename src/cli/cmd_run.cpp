@@ -11,6 +11,7 @@
 #include "io/checkpoint.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
+#include "run/drop_ensemble.hpp"
 #include "run/drop_run.hpp"
 #include "run/scene_run.hpp"
 
@@ -96,6 +97,28 @@ int run_drop(const run::RunRequest& req) {
   return res.exit_code;
 }
 
+int run_ensemble(const run::RunRequest& req) {
+  run::DropEnsemble e(req);  // bad input stops here, nothing written
+  const wheel::WheelRunConfig& cfg = e.config();
+  if (!req.quiet)
+    std::printf("pfwheel %s: an ensemble of %d rolling drop tests %s (%.4g rpm, fill %.1f %%); output in %s\n",
+                kVersion, cfg.drop.ensemble_drops, cfg.source_file.c_str(), cfg.drop.rpm, cfg.fill.fill_pct,
+                e.out_dir().string().c_str());
+  const run::EnsembleResult res = e.execute();
+  if (!req.quiet && res.summary.contains("identified")) {
+    for (const char* p : {"zeta", "fd_hz", "k_N_per_m"}) {
+      const nlohmann::json& s = res.summary["identified"][p];
+      if (s.value("n", 0) >= 2)
+        std::printf("  %s: mean %.4g, sd %.3g, 95 %% interval [%.4g, %.4g] over %d drops\n", p,
+                    s["mean"].get<double>(), s["sd"].get<double>(), s["ci95"][0].get<double>(),
+                    s["ci95"][1].get<double>(), s["n"].get<int>());
+    }
+    std::printf("  %s in %.1f s wall; wrote %s/ensemble.json\n", res.summary["status"].get<std::string>().c_str(),
+                res.summary["wall_seconds"].get<double>(), e.out_dir().string().c_str());
+  }
+  return res.exit_code;
+}
+
 }  // namespace
 
 void register_run(CLI::App& app, int& exit_code, const std::string& command_line) {
@@ -127,7 +150,13 @@ void register_run(CLI::App& app, int& exit_code, const std::string& command_line
     }
     if (req->config_file.empty()) throw CLI::RequiredError("config");
     require_config_file(req->config_file);
-    exit_code = io::is_wheel_test_config(req->config_file) ? run_drop(*req) : run_scene(*req);
+    if (!io::is_wheel_test_config(req->config_file)) {
+      exit_code = run_scene(*req);
+    } else if (io::load_wheel_config(req->config_file, req->overrides).drop.ensemble_drops > 1) {
+      exit_code = run_ensemble(*req);
+    } else {
+      exit_code = run_drop(*req);
+    }
   });
 }
 

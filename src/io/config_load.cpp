@@ -307,7 +307,10 @@ struct WheelSchema {
         .number("anti_alias_cutoff_hz", &wheel::DropConfig::anti_alias_cutoff_hz, Need::optional, gt(0),
                 "anti-alias cutoff, Hz (below sample_rate_hz / 2)")
         .numbers("radius_probe_angles_deg", &wheel::DropConfig::radius_probe_angles_deg, Need::optional, schema::any(),
-                 "lab-frame angles of the carcass radius sensors, degrees (0: +x, -90: down)");
+                 "lab-frame angles of the carcass radius sensors, degrees (0: +x, -90: down)")
+        .integer("ensemble_drops", &wheel::DropConfig::ensemble_drops, Need::optional, 1,
+                 "drops of this condition, each from the one saved spun-up state (OUT/spun_up.pfwstate), released "
+                 "k / ensemble_drops of a revolution later (of 0.5 s at 0 rpm); OUT/drop_NN/ each, OUT/ensemble.json");
     rig.vec3("pivot_m", &rig::RigConfig::pivot_m, Need::optional, VecKind::any,
              "arm hinge relative to the hub centre at the hold, m; its distance is the arm length (ASSUMED)")
         .number("accelerometer_fraction", &rig::RigConfig::accelerometer_fraction, Need::optional, open_closed(0, 1),

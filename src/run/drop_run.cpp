@@ -30,19 +30,24 @@ std::vector<double> sensor_row(const wheel::SensorSample& s) {
 // The energy balance of the whole test: what went in (the energy at the
 // start, the motor's work, the potential energy lost) against where it is
 // (kinetic, elastic, dissipated), and the relative gap.
+// e0: at the run's start (t = 0, or the spun-up state an ensemble's drop
+// starts from): the running integrals count from there.
 nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::SystemEnergy& e) {
-  const double input = e0.kinetic_j + e0.elastic_j + e.motor_work_j + (e0.potential_j - e.potential_j);
-  const double output = e.kinetic_j + e.elastic_j + e.dissipated_j - e.stiffness_work_j;
+  const double motor_j = e.motor_work_j - e0.motor_work_j;
+  const double dissipated_j = e.dissipated_j - e0.dissipated_j;
+  const double stiffness_j = e.stiffness_work_j - e0.stiffness_work_j;
+  const double input = e0.kinetic_j + e0.elastic_j + motor_j + (e0.potential_j - e.potential_j);
+  const double output = e.kinetic_j + e.elastic_j + dissipated_j - stiffness_j;
   return {{"input_j", input},
           {"output_j", output},
           {"relative_error", input != 0.0 ? (output - input) / std::fabs(input) : 0.0},
-          {"motor_work_j", e.motor_work_j},
+          {"motor_work_j", motor_j},
           {"potential_lost_j", e0.potential_j - e.potential_j},
           {"kinetic_j", e.kinetic_j},
           {"elastic_j", e.elastic_j},
-          {"dissipated_spheres_j", e.dissipated_spheres_j},
-          {"dissipated_carcass_j", e.dissipated_carcass_j},
-          {"stiffness_work_j", e.stiffness_work_j}};
+          {"dissipated_spheres_j", e.dissipated_spheres_j - e0.dissipated_spheres_j},
+          {"dissipated_carcass_j", e.dissipated_carcass_j - e0.dissipated_carcass_j},
+          {"stiffness_work_j", stiffness_j}};
 }
 
 // The drop test stepped through its sequence; its series are the DEM's and
@@ -145,7 +150,7 @@ ident::Record virtual_record(const wheel::RollingDrop& drop, const wheel::WheelR
   return rec;
 }
 
-DropRun::DropRun(RunRequest request) : request_(std::move(request)) {
+DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) : request_(std::move(request)) {
   if (!request_.resume_dir.empty()) {
     out_ = request_.resume_dir;
     resumed_ = io::read_checkpoint(out_ / io::kCheckpointFileName);
@@ -159,6 +164,19 @@ DropRun::DropRun(RunRequest request) : request_(std::move(request)) {
   }
   threads_ = set_threads(request_.threads);
   drop_ = std::make_unique<wheel::RollingDrop>(cfg_);
+  if (start) {  // resumed, the member's own checkpoint holds its state
+    if (!resumed_) {
+      try {
+        state::Reader r(start->spun_up_state, start->source);
+        drop_->load_state(r);
+      } catch (const state::MismatchError& e) {
+        throw InputError(start->source, "", "", std::string("does not fit this config: ") + e.what());
+      }
+      drop_->release_after(start->release_delay_s);
+    }
+    member_ = start;
+    member_->spun_up_state.clear();  // loaded: only its facts stay, for the summary
+  }
   if (resumed_) {  // before anything is written: a checkpoint that does not fit stops here
     try {
       state::Reader r(resumed_->run_state, (out_ / io::kCheckpointFileName).string());
@@ -229,6 +247,11 @@ DropRunResult DropRun::execute() {
                {"peak_rss_mb", peak_rss_mb()},
                {"stage_seconds_by_phase", stage_seconds_by_phase_json(drop)}};
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
+  if (member_) {
+    sum.extra["ensemble"] = {{"spun_up_state", member_->source},
+                             {"release_delay_s", member_->release_delay_s},
+                             {"release_phase_deg", member_->release_phase_deg}};
+  }
   writer.finish(sum);
   r.exit_code = loop.completed() ? kExitOk : loop.interrupted() ? kExitInterrupted : kExitRunStopped;
   return r;

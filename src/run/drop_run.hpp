@@ -34,13 +34,24 @@ struct DropRunResult : RunResult {
 ident::Record virtual_record(const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg,
                              const std::string& status);
 
+// Where a drop of an ensemble starts: the spun-up state (a RollingDrop's
+// saved state, held at the end of its hold) and when after it to release.
+struct EnsembleStart {
+  std::string spun_up_state;    // RollingDrop::save_state bytes
+  std::string source;           // the file it came from, for messages and the summary
+  double release_delay_s = 0;   // after the spun-up state
+  double release_phase_deg = 0; // the wheel's turn in that time
+};
+
 class DropRun {
 public:
   // Loads the config and builds the wheel; throws InputError on bad input,
   // including what only shows once the pieces meet (the fill fits, the step
   // is stable): nothing is written before. With request.resume_dir: the
   // config and the state come from that folder's checkpoint.
-  explicit DropRun(RunRequest request);
+  // With start (and no resume_dir): the drop of an ensemble, from its
+  // spun-up state (drop_ensemble.hpp).
+  explicit DropRun(RunRequest request, const std::optional<EnsembleStart>& start = std::nullopt);
   ~DropRun();
   const wheel::WheelRunConfig& config() const { return cfg_; }
   const wheel::RollingDrop& drop() const { return *drop_; }
@@ -55,6 +66,7 @@ private:
   std::unique_ptr<wheel::RollingDrop> drop_;
   std::filesystem::path out_;
   std::optional<io::Checkpoint> resumed_;  // the checkpoint a resumed run goes on from
+  std::optional<EnsembleStart> member_;    // an ensemble's drop
   std::size_t resumed_sensor_rows_ = 0;
   wheel::SystemEnergy resumed_start_energy_;
 };

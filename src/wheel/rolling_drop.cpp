@@ -53,6 +53,8 @@ RimPose pose_of(const rig::HubState& h) {
 }
 }  // namespace
 
+double steady_window_s(const DropConfig& d) { return d.rpm != 0.0 ? 60.0 / std::fabs(d.rpm) : 0.5; }
+
 const char* phase_name(DropPhase p) {
   switch (p) {
     case DropPhase::hold: return "hold";
@@ -69,7 +71,7 @@ RollingDrop::RollingDrop(const WheelRunConfig& cfg)
            k::Vec3{cfg.gravity_mps2[0], cfg.gravity_mps2[1], cfg.gravity_mps2[2]}) {
   pose_ = pose_of(rig_.hub());
   rig_.set_held(true);
-  window_s_ = cfg.drop.rpm != 0.0 ? 60.0 / std::fabs(cfg.drop.rpm) : 0.5;
+  window_s_ = steady_window_s(cfg.drop);
   const double fs_dem = 1.0 / model_.time_step.step_s;
   if (!(cfg.drop.anti_alias_cutoff_hz < 0.5 * cfg.drop.sample_rate_hz))
     throw std::invalid_argument("wheel_test.anti_alias_cutoff_hz must be below the Nyquist frequency of the samples");
@@ -194,6 +196,10 @@ void RollingDrop::update_phase() {
   const DropConfig& d = cfg_.drop;
   switch (phase_) {
     case DropPhase::hold: {
+      if (release_at_s_ >= 0.0) {  // an ensemble's drop: its own release time
+        if (t >= release_at_s_ - 1e-12) release();
+        break;
+      }
       if (model_.sim->steps_done() % 10 == 0) {
         window_sum_j_ += charge_relative_kinetic_j();
         ++window_count_;
@@ -210,16 +216,10 @@ void RollingDrop::update_phase() {
       window_sum_j_ = 0.0;
       window_count_ = 0;
       window_start_s_ = t;
-      if ((steady && t >= d.spin_min_s) || t >= d.spin_max_s) {
+      if (!ready_ && ((steady && t >= d.spin_min_s) || t >= d.spin_max_s)) {
         steady_reached_ = steady;
-        // Release: the pad drop_height_m below the carcass's lowest point.
-        double y_min = 1e300;
-        for (const k::Vec3& x : model_.carcass->positions()) y_min = std::min(y_min, x.y);
-        pad_.present = true;
-        pad_.y_m = y_min - cfg_.carcass.node_contact_radius_m - d.drop_height_m;
-        rig_.set_held(false);
-        release_s_ = t;
-        phase_ = DropPhase::fall;
+        ready_ = true;
+        if (!hold_until_ready_) release();
       }
       break;
     }
@@ -237,6 +237,25 @@ void RollingDrop::update_phase() {
       break;
     case DropPhase::done: break;
   }
+}
+
+// The pad drop_height_m below the carcass's lowest point, the arm let go.
+void RollingDrop::release() {
+  double y_min = 1e300;
+  for (const k::Vec3& x : model_.carcass->positions()) y_min = std::min(y_min, x.y);
+  pad_.present = true;
+  pad_.y_m = y_min - cfg_.carcass.node_contact_radius_m - cfg_.drop.drop_height_m;
+  rig_.set_held(false);
+  release_s_ = time_s();
+  release_at_s_ = -1.0;
+  phase_ = DropPhase::fall;
+}
+
+void RollingDrop::release_after(double delay_s) {
+  if (phase_ != DropPhase::hold) throw std::logic_error("RollingDrop::release_after: already released");
+  hold_until_ready_ = false;
+  if (delay_s <= 0.0) release();
+  else release_at_s_ = time_s() + delay_s;
 }
 
 void RollingDrop::check_escapes() {

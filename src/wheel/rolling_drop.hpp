@@ -31,6 +31,8 @@ namespace pfw::wheel {
 
 enum class DropPhase { hold, fall, contact, done };
 const char* phase_name(DropPhase p);
+// The hold's steady-test window: one revolution, or 0.5 s at 0 rpm.
+double steady_window_s(const DropConfig& d);
 
 // One sensor sample (500 Hz by default), after the anti-alias filters.
 struct SensorSample {
@@ -110,6 +112,17 @@ public:
   double release_time_s() const { return release_s_; }
   // Whether the hold ended on the steady criterion (false: at spin_max_s).
   bool steady_reached() const { return steady_reached_; }
+  // The spun-up state of an ensemble. hold_until_ready(): where the hold
+  // would end (steady, or spin_max_s), the wheel is not released but stays
+  // held, and ready_to_release() turns true: the state to save. Then, on
+  // that state (or a copy restored from it), release_after(delay_s) releases
+  // it delay_s later, still held and spinning until then (0: at once, so
+  // that a drop released at 0 is the plain run's, bit for bit).
+  void hold_until_ready() { hold_until_ready_ = true; }
+  bool ready_to_release() const { return ready_; }
+  void release_after(double delay_s);
+  // Seconds of one steady-test window: a revolution, or 0.5 s at rest.
+  double window_s() const { return window_s_; }
   double impact_time_s() const { return impact_s_; }
   double pad_height_m() const { return pad_.y_m; }
   // The wheel's mass as the identification takes it (the thesis's m): rim
@@ -136,6 +149,8 @@ private:
     ar.object("rig", s.rig_);
     ar.field("pose", s.pose_); ar.field("pad", s.pad_); ar.field("phase", s.phase_);
     ar.field("release_s", s.release_s_); ar.field("impact_s", s.impact_s_);
+    ar.field("hold_until_ready", s.hold_until_ready_); ar.field("ready", s.ready_);
+    ar.field("release_at_s", s.release_at_s_);
     ar.field("escaped", s.escaped_); ar.field("steady_reached", s.steady_reached_);
     ar.field("window_sum_j", s.window_sum_j_); ar.field("last_window_mean_j", s.last_window_mean_j_);
     ar.field("window_count", s.window_count_); ar.field("window_start_s", s.window_start_s_);
@@ -147,6 +162,7 @@ private:
   void sample_sensors();
   void check_escapes();
   void update_phase();
+  void release();
   double charge_relative_kinetic_j() const;
 
   WheelRunConfig cfg_;
@@ -156,6 +172,8 @@ private:
   Pad pad_;
   DropPhase phase_ = DropPhase::hold;
   double release_s_ = -1, impact_s_ = -1;
+  bool hold_until_ready_ = false, ready_ = false;
+  double release_at_s_ = -1;  // release_after's time (< 0: none)
   std::int64_t escaped_ = 0;
   bool steady_reached_ = false;
   // Steady-state test while held.

@@ -91,6 +91,10 @@ struct DropConfig {
   // Lab-frame angles (0: ahead along +x, -90: down at the pad) at which the
   // carcass's radius from the hub is sampled, degrees.
   std::vector<double> radius_probe_angles_deg{-90.0, 0.0, 90.0, 180.0};
+  // Drops of one condition (the thesis made 30): the hold is computed once,
+  // saved (OUT/spun_up.pfwstate) and each drop released from it at its own
+  // wheel phase, k / ensemble_drops of a revolution later (of 0.5 s at 0 rpm).
+  int ensemble_drops = 1;
 };
 
 struct WheelRunConfig {

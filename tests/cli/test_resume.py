@@ -182,3 +182,56 @@ def test_resume_refuses_what_it_cannot_continue(tmp_path, whole_drop):
     r = run(["run", "--resume", str(out)])
     assert r.returncode == 2 and "checksum" in r.stderr, r.stderr
     assert sorted(x.name for x in out.iterdir()) == before  # nothing touched
+
+
+def test_an_ensemble_spins_up_once_and_drops_from_the_saved_state(whole_drop, tmp_path):
+    """wheel_test.ensemble_drops = 3: one hold, saved; three drops released
+    0, 1/3 and 2/3 of a revolution after it. The first is the plain run's
+    drop bit for bit; the others meet the pad at other phases and differ.
+    Run again, nothing is recomputed; killed in a drop, run again, that drop
+    goes on from its checkpoint and ends as it would have."""
+    out = tmp_path / "ens"
+    args = ["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP + \
+        ["--set", "wheel_test.ensemble_drops=3"]
+    r = run(args)
+    assert r.returncode == 0, r.stderr
+    e = json.loads((out / "ensemble.json").read_text())
+    assert e["status"] == "completed" and not e["spun_up"]["reused"]
+    assert (out / "spun_up.pfwstate").exists()
+    assert [d["release_phase_deg"] for d in e["drops"]] == pytest.approx([0, 120, 240])
+    records = [(out / d["folder"] / "record.csv").read_bytes() for d in e["drops"]]
+    assert records[0] == (whole_drop / "record.csv").read_bytes()
+    assert records[1] != records[0] and records[2] != records[0]
+    # Each later drop is released where the earlier one was still held.
+    rel = [d["release_time_s"] for d in e["drops"]]
+    assert rel[0] < rel[1] < rel[2]
+    zeta = [d["identified"]["zeta"] for d in e["drops"]]
+    stats = e["identified"]["zeta"]
+    assert stats["n"] == 3 and stats["mean"] == pytest.approx(sum(zeta) / 3, rel=1e-12)
+    assert stats["ci95"][0] < stats["mean"] < stats["ci95"][1]
+
+    # Again: the spun-up state and every drop reused.
+    t0 = time.time()
+    r = run(args)
+    assert r.returncode == 0, r.stderr
+    e2 = json.loads((out / "ensemble.json").read_text())
+    assert e2["spun_up"]["reused"] and all(d["reused"] for d in e2["drops"])
+    assert e2["identified"] == e["identified"]
+    assert time.time() - t0 < 10
+
+    # Killed in the second drop: the next run goes on from its checkpoint.
+    second = out / "drop_02"
+    reference = (second / "record.csv").read_bytes()
+    for f in second.iterdir():
+        f.unlink()
+    p = start(args)
+    wait_for(second / CHECKPOINT, 120)
+    time.sleep(0.3)
+    p.kill()
+    p.wait()
+    r = run(args)
+    assert r.returncode == 0, r.stderr
+    e3 = json.loads((out / "ensemble.json").read_text())
+    assert [d["reused"] for d in e3["drops"]] == [True, False, True]
+    assert (second / "record.csv").read_bytes() == reference
+    assert e3["identified"] == e["identified"]
