@@ -141,7 +141,7 @@ void register_run(CLI::App& app, int& exit_code, const std::string& command_line
         throw InputError("", "--resume", req->resume_dir,
                          "takes no CONFIG, --set or --out: the run goes on with the config of its checkpoint, in its "
                          "folder");
-      const io::Checkpoint c = io::read_checkpoint(std::filesystem::path(req->resume_dir) / io::kCheckpointFileName);
+      const io::Checkpoint c = io::peek_checkpoint(std::filesystem::path(req->resume_dir) / io::kCheckpointFileName);
       if (!req->quiet)
         std::printf("resuming %s from its checkpoint at %.6g s simulated (step %lld)\n", req->resume_dir.c_str(),
                     c.time_s, static_cast<long long>(c.step));

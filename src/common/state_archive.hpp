@@ -20,6 +20,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -72,6 +73,8 @@ public:
     prefix_ = outer;
   }
   const std::string& bytes() const { return out_; }
+  // The bytes, moved out (a full wheel's state is tens of MB: no copy).
+  std::string take() { return std::move(out_); }
 
 private:
   template <class T> struct is_vector : std::false_type {};
@@ -93,7 +96,7 @@ private:
 class Reader {
 public:
   // `source` names the file in messages.
-  Reader(const std::string& bytes, std::string source) : in_(bytes), source_(std::move(source)) {}
+  Reader(std::string_view bytes, std::string source) : in_(bytes), source_(std::move(source)) {}
 
   template <class T>
   void field(const std::string& name, T& v) {
@@ -152,7 +155,7 @@ private:
     const std::string full = prefix_ + name;
     const auto len = get<std::uint32_t>(name);
     if (in_.size() - at_ < len) fail(name, "the file ends early");
-    const std::string found = in_.substr(at_, len);
+    const std::string found(in_.substr(at_, len));
     at_ += len;
     if (found != full) fail(name, "found '" + found + "' in its place");
     const auto e = get<std::uint32_t>(name);
@@ -166,7 +169,7 @@ private:
     if (bytes > 0) std::memcpy(dst, in_.data() + at_, bytes);
     at_ += bytes;
   }
-  const std::string& in_;
+  std::string_view in_;  // the caller keeps the bytes alive
   std::string source_, prefix_;
   std::size_t at_ = 0;
 };

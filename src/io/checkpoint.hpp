@@ -35,5 +35,8 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c);
 // Reads and checks one. Throws InputError (exit 2) naming the file when it
 // is missing, damaged (checksum), of another format or of another build.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
+// Its kind, code version, step and time only, from the file's first bytes
+// (unchecked: read_checkpoint checks it all when the run loads it).
+Checkpoint peek_checkpoint(const std::filesystem::path& file);
 
 }  // namespace pfw::io

@@ -83,7 +83,7 @@ SpunUp spun_up_state(const wheel::WheelRunConfig& cfg, const std::filesystem::pa
   c.config_text = cfg.source_text;
   c.step = drop.sim().steps_done();
   c.time_s = drop.time_s();
-  c.run_state = w.bytes();
+  c.run_state = w.take();
   io::write_checkpoint(file, c);
   out.state = c.run_state;
   out.time_s = c.time_s;

@@ -185,6 +185,7 @@ DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) 
       throw InputError((out_ / io::kCheckpointFileName).string(), "", "",
                        std::string("does not fit the run it names: ") + e.what());
     }
+    std::string().swap(resumed_->run_state);  // loaded: tens of MB at full scale
   }
 }
 

@@ -38,9 +38,9 @@ void checkpoint(const SteppedRun& run, io::RunWriter& writer, const CheckpointPl
   writer.save_state(w);
   LoopState::fields(l, loop);
   run.save_state(r);
-  c.writer_state = w.bytes();
-  c.loop_state = l.bytes();
-  c.run_state = r.bytes();
+  c.writer_state = w.take();
+  c.loop_state = l.take();
+  c.run_state = r.take();
   io::write_checkpoint(plan.file, c);
 }
 

@@ -72,6 +72,7 @@ SceneRun::SceneRun(RunRequest request)
     } catch (const state::MismatchError& e) {
       throw InputError(file, "", "", std::string("does not fit the run it names: ") + e.what());
     }
+    std::string().swap(resumed_->run_state);  // loaded: no second copy for the whole run
   }
   total_steps_ =
       static_cast<std::int64_t>(std::ceil(loaded_.config.time.duration_s / loaded_.scene.sim->step_s() - 1e-9));
