@@ -36,8 +36,11 @@ carcass:
   segments_around: {around}
   segments_meridian: {meridian}
   areal_density_kg_per_m2: 5.0  # ASSUMED
-  link_stiffness_n_per_m: 0     # 0: the stiffest stable at the step
-  link_damping_ratio: 0.2
+  link_law: ring_geometry       # the rings' own stiffness, solved implicitly (docs/wheel.md); step_limited: the old numerical one
+  ring_inner_diameter_m: 0.004  # 4 mm rings (thesis)
+  ring_wire_diameter_m: 0.0008  # ASSUMED: the gauge that weighs 5 kg/m^2 in a 4-in-1 weave
+  link_stiffness_n_per_m: 0     # step_limited only; 0: the stiffest stable at the step
+  link_damping_ratio: 0.2       # of each link's two-node critical damping, ASSUMED
   node_contact_radius_m: 0.002
 rim: {{radius_m: 0.127, material: aluminium}}
 fill:

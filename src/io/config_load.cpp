@@ -208,6 +208,8 @@ const SceneSchema& scene_schema() {
   return s;
 }
 
+const std::vector<std::pair<std::string, wheel::LinkLaw>> kLinkLaws{
+    {"step_limited", wheel::LinkLaw::step_limited}, {"ring_geometry", wheel::LinkLaw::ring_geometry}};
 const std::vector<std::pair<std::string, wheel::CarcassModel>> kCarcassModels{
     {"rigid", wheel::CarcassModel::rigid}, {"chainmail", wheel::CarcassModel::chainmail}};
 
@@ -226,6 +228,12 @@ void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std
     ctx.fail("wheel_test.anti_alias_cutoff_hz", schema::format_number(w.drop.anti_alias_cutoff_hz),
              "must be below the Nyquist frequency, wheel_test.sample_rate_hz / 2 = " +
                  schema::format_number(0.5 * w.drop.sample_rate_hz) + " Hz");
+  if (w.carcass.link_law == wheel::LinkLaw::ring_geometry && w.carcass.link_stiffness_n_per_m != 0.0)
+    ctx.fail("carcass.link_stiffness_n_per_m", schema::format_number(w.carcass.link_stiffness_n_per_m),
+             "applies to carcass.link_law step_limited only (ring_geometry takes the rings' own stiffness)");
+  if (w.carcass.ring_wire_diameter_m >= w.carcass.ring_inner_diameter_m)
+    ctx.fail("carcass.ring_wire_diameter_m", schema::format_number(w.carcass.ring_wire_diameter_m),
+             "must be below carcass.ring_inner_diameter_m = " + schema::format_number(w.carcass.ring_inner_diameter_m));
   if (!(w.drop.spin_max_s >= w.drop.spin_min_s))
     ctx.fail("wheel_test.spin_max_s", schema::format_number(w.drop.spin_max_s),
              "must be at least wheel_test.spin_min_s = " + schema::format_number(w.drop.spin_min_s));
@@ -275,6 +283,17 @@ struct WheelSchema {
                 "axial stiffness of a taut link, N/m; 0: the net alone stable at 4 steps")
         .number("link_damping_ratio", &wheel::CarcassConfig::link_damping_ratio, Need::optional, ge(0),
                 "link dashpot as a fraction of the critical damping of two nodes on a link")
+        .choice("link_law", &wheel::CarcassConfig::link_law, Need::optional, kLinkLaws,
+                "step_limited: the stiffest link an explicit step resolves (numerical); ring_geometry: the rings' "
+                "own stiffness (Roark ring, k = k_ring w / L), solved implicitly")
+        .number("ring_inner_diameter_m", &wheel::CarcassConfig::ring_inner_diameter_m, Need::optional, gt(0),
+                "chainmail ring inner diameter, m (4 mm rings); link_law ring_geometry")
+        .number("ring_wire_diameter_m", &wheel::CarcassConfig::ring_wire_diameter_m, Need::optional, gt(0),
+                "chainmail ring wire diameter, m (ASSUMED 0.8 mm); link_law ring_geometry")
+        .number("link_solve_tolerance", &wheel::CarcassConfig::link_solve_tolerance, Need::optional, open_closed(0, 1),
+                "compliant links: sweeps stop when no multiplier changes by more than this fraction of the largest")
+        .integer("link_solve_max_sweeps", &wheel::CarcassConfig::link_solve_max_sweeps, Need::optional, 1,
+                 "compliant links: at most this many Gauss-Seidel sweeps per step")
         .number("node_contact_radius_m", &wheel::CarcassConfig::node_contact_radius_m, Need::optional, gt(0),
                 "contact radius of a carcass node on the pad and the rim, m");
     rim.number("radius_m", &wheel::RimConfig::radius_m, Need::optional, gt(0), "rim radius, m (10 in rim)")
@@ -529,5 +548,6 @@ std::string wheel_config_reference_markdown() {
 }
 
 const char* to_string(wheel::CarcassModel model) { return name_of(kCarcassModels, model); }
+const char* to_string(wheel::LinkLaw law) { return name_of(kLinkLaws, law); }
 
 }  // namespace pfw::io

@@ -43,5 +43,6 @@ const char* to_string(FillKind kind);
 const char* to_string(NormalDampingModel model);
 const char* to_string(RollingModel model);
 const char* to_string(wheel::CarcassModel model);
+const char* to_string(wheel::LinkLaw law);
 
 }  // namespace pfw::io

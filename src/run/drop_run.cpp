@@ -117,6 +117,19 @@ private:
   wheel::SystemEnergy e0_;
 };
 
+// The carcass's link law and, for compliant links, how their solve went.
+nlohmann::json carcass_json(const wheel::Carcass& c, const wheel::CarcassConfig& cfg) {
+  nlohmann::json j{{"model", io::to_string(cfg.model)},
+                   {"link_law", io::to_string(cfg.link_law)},
+                   {"link_stiffness_n_per_m", c.link_stiffness_n_per_m()}};
+  if (c.net().compliant())
+    j.update({{"ring_stiffness_n_per_m", c.ring_stiffness_n_per_m()},
+              {"link_solve_max_sweeps", c.net().max_sweeps()},
+              {"link_solve_max_residual", c.net().max_residual()},
+              {"max_link_strain", c.net().max_link_strain()}});
+  return j;
+}
+
 nlohmann::json identified_json(const ident::IdentResult& r) {
   const ident::LsdofParams& p = r.chosen();
   return {{"method", ident::method_name(r.method)}, {"zeta", p.zeta},       {"fd_hz", p.fd_hz},
@@ -237,6 +250,7 @@ DropRunResult DropRun::execute() {
                {"rpm", cfg_.drop.rpm},
                {"fill_pct", cfg_.fill.fill_pct},
                {"carcass_model", io::to_string(cfg_.carcass.model)},
+               {"carcass", carcass_json(drop.carcass(), cfg_.carcass)},
                {"sphere_radius_m", model.sphere_radius_m},
                {"time_step_s", sim.step_s()},
                {"release_time_s", drop.release_time_s()},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/units.hpp"
 #include "pfw/kernels/contact_geometry.hpp"
 
 namespace pfw::wheel {
@@ -27,6 +28,32 @@ k::Vec3 rotate_z(k::Vec3 v, double th) {
 k::Vec3 RimPose::place(k::Vec3 p0) const { return centre_m + rotate_z(p0, angle_rad); }
 k::Vec3 RimPose::to_rim_frame(k::Vec3 p) const { return rotate_z(p - centre_m, -angle_rad); }
 k::Vec3 RimPose::velocity_at(k::Vec3 p) const { return velocity_mps + omega_radps * k::cross(kAxle, p - centre_m); }
+
+double ring_axial_stiffness_n_per_m(double youngs_modulus_pa, double inner_diameter_m, double wire_diameter_m) {
+  // Roark, Formulas for Stress and Strain, table of circular rings: a thin
+  // ring of mean radius R and bending stiffness E I, pulled by two equal
+  // opposite forces P along a diameter, stretches along it by
+  // (pi/4 - 2/pi) P R^3 / (E I).
+  const double r = 0.5 * (inner_diameter_m + wire_diameter_m);
+  const double i = units::kPi * std::pow(wire_diameter_m, 4) / 64.0;
+  return youngs_modulus_pa * i / ((units::kPi / 4.0 - 2.0 / units::kPi) * r * r * r);
+}
+
+std::vector<double> link_widths_m(const CarcassMesh& m) {
+  const int na = m.around;
+  auto at = [&](int im, int ia) { return m.nodes_m[m.node(im, ((ia % na) + na) % na, na)]; };
+  std::vector<double> w(m.links.size());
+  for (std::size_t l = 0; l < m.links.size(); ++l) {
+    const auto a = static_cast<int>(m.links[l][0]), b = static_cast<int>(m.links[l][1]);
+    const int ima = a / na, ia = a % na, imb = b / na;
+    if (ima == imb) {  // around, on an inner row: half the meridian segments on each side
+      w[l] = 0.5 * (k::norm(at(ima, ia) - at(ima - 1, ia)) + k::norm(at(ima + 1, ia) - at(ima, ia)));
+    } else {           // along the meridian: the mean of the around segments at its two ends
+      w[l] = 0.5 * (k::norm(at(ima, ia + 1) - at(ima, ia)) + k::norm(at(imb, ia + 1) - at(imb, ia)));
+    }
+  }
+  return w;
+}
 
 Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_radius_m, const MaterialTable& mats,
                  int carcass_material, int pad_material, int rim_material, double dem_step_s, k::Vec3 gravity_mps2,
@@ -53,6 +80,24 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
   link_stiffness_n_per_m_ = rigid_ ? 0.0 : k_link;
   const double c_link = rigid_ ? 0.0 : cfg.link_damping_ratio * 2.0 * std::sqrt(k_link * m_min / 2.0);
   net_.set_link_law(link_stiffness_n_per_m_, c_link);
+  if (!rigid_ && cfg.link_law == LinkLaw::ring_geometry) {
+    const double k_ring = ring_axial_stiffness_n_per_m(mats.material(carcass_material).youngs_modulus_pa,
+                                                       cfg.ring_inner_diameter_m, cfg.ring_wire_diameter_m);
+    std::vector<double> k(net_.links().size()), c(k.size());
+    const std::vector<double> width = link_widths_m(mesh_);
+    double k_sum = 0.0;
+    for (std::size_t l = 0; l < k.size(); ++l) {
+      const ChainmailLink& L = net_.links()[l];
+      k[l] = k_ring * width[l] / L.rest_length_m;
+      const double ma = node_mass_kg_[L.a], mb = node_mass_kg_[L.b];
+      const double m_red = net_.is_fixed(L.a) ? mb : net_.is_fixed(L.b) ? ma : ma * mb / (ma + mb);
+      c[l] = cfg.link_damping_ratio * 2.0 * std::sqrt(k[l] * m_red);
+      k_sum += k[l];
+    }
+    link_stiffness_n_per_m_ = k_sum / static_cast<double>(k.size());  // reported: the mean
+    ring_stiffness_n_per_m_ = k_ring;
+    net_.set_compliant_links(std::move(k), std::move(c), cfg.link_solve_max_sweeps, cfg.link_solve_tolerance);
+  }
   if (!rigid_ && net_.stable_step_s() < 2.0 * dem_step_s)
     throw std::invalid_argument("the chainmail's links are too stiff for the step: the net alone is stable up to " +
                                 std::to_string(net_.stable_step_s()) + " s, less than 2 steps of " +

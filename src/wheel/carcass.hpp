@@ -53,6 +53,12 @@ struct CarcassEnergy {
   double stiffness_work_j = 0;    // the Mindlin springs' own imbalance in pad and rim contacts (diagnostics.hpp)
 };
 
+// Axial stiffness of one chainmail ring pulled along a diameter, N/m (Roark),
+// and the width of mail each link of the mesh stands for, m (the
+// compliant links of link_law ring_geometry: k = k_ring w / L).
+double ring_axial_stiffness_n_per_m(double youngs_modulus_pa, double inner_diameter_m, double wire_diameter_m);
+std::vector<double> link_widths_m(const CarcassMesh& mesh);
+
 class Carcass {
 public:
   // mats: the run's material table; the material indices of carcass, pad and rim.
@@ -76,7 +82,10 @@ public:
 
   const std::vector<k::Vec3>& positions() const { return net_.positions(); }
   const std::vector<k::Vec3>& velocities() const { return net_.velocities(); }
+  // The taut links' stiffness (their mean for ring_geometry), and the ring's (0 for step_limited).
   double link_stiffness_n_per_m() const { return link_stiffness_n_per_m_; }
+  double ring_stiffness_n_per_m() const { return ring_stiffness_n_per_m_; }
+  const ChainmailNet& net() const { return net_; }
   double total_mass_kg() const { return net_.total_mass_kg(); }
   double bead_mass_kg() const { return bead_mass_kg_; }          // lumped into the rim
   double bead_inertia_kgm2() const { return bead_inertia_kgm2_; }  // about the axle
@@ -122,7 +131,7 @@ private:
   std::vector<std::uint8_t> pad_touch_, rim_touch_;
   k::Vec3 gravity_mps2_;
   double dem_step_s_;
-  double link_stiffness_n_per_m_ = 0;
+  double link_stiffness_n_per_m_ = 0, ring_stiffness_n_per_m_ = 0;
   double bead_mass_kg_ = 0, bead_inertia_kgm2_ = 0;
   // The rim's pose at the state being evaluated (read by the contact hook).
   RimPose sub_pose_;

@@ -35,7 +35,77 @@ void ChainmailNet::set_link_law(double stiffness_n_per_m, double damping_ns_per_
   forces_ready_ = false;
 }
 
+void ChainmailNet::set_compliant_links(std::vector<double> stiffness_n_per_m, std::vector<double> damping_ns_per_m,
+                                       int max_sweeps, double tolerance) {
+  if (stiffness_n_per_m.size() != links_.size() || damping_ns_per_m.size() != links_.size())
+    throw std::invalid_argument("chainmail: one stiffness and one dashpot per link");
+  for (double k : stiffness_n_per_m)
+    if (!(k > 0.0)) throw std::invalid_argument("chainmail: a compliant link's stiffness must be positive");
+  compliant_ = true;
+  link_k_ = std::move(stiffness_n_per_m);
+  link_c_ = std::move(damping_ns_per_m);
+  lambda_.assign(links_.size(), 0.0);
+  max_sweeps_ = max_sweeps;
+  tolerance_ = tolerance;
+  forces_ready_ = false;
+}
+
+// The links' implicit solve of the step: the free nodes have drifted to
+// their predicted positions; the links pull them back (positions and, by
+// the same displacement over dt, velocities), the fixed nodes stay where
+// they are prescribed. The tensions then act on the fixed nodes (the
+// beads' load on the rim) through compute_forces. Energy: the links' work on
+// all nodes over the step, F . (x_end - x_start) with F the solved tensions
+// (first order, as the rig's load work), less the change of their elastic
+// energy, is what the solve dissipated.
+void ChainmailNet::solve_compliant_links(double dt_s) {
+  const std::size_t nl = links_.size();
+  std::vector<k::Vec3> predicted(x_);
+  std::fill(lambda_.begin(), lambda_.end(), 0.0);
+  last_sweeps_ = 0;
+  last_residual_ = 0.0;
+  for (int sweep = 0; sweep < max_sweeps_; ++sweep) {
+    double largest = 0.0, change = 0.0;
+    for (std::size_t l = 0; l < nl; ++l) {
+      const ChainmailLink& L = links_[l];
+      const double wa = fixed_[L.a] ? 0.0 : 1.0 / mass_[L.a], wb = fixed_[L.b] ? 0.0 : 1.0 / mass_[L.b];
+      const k::LinkCorrection c = k::compliant_link_step(x_[L.a], x_[L.b], x_start_[L.a], x_start_[L.b], wa, wb,
+                                                         L.rest_length_m, link_k_[l], link_c_[l], dt_s, lambda_[l]);
+      if (c.dlambda == 0.0) continue;
+      lambda_[l] += c.dlambda;
+      x_[L.a] -= (wa * c.dlambda) * c.n;
+      x_[L.b] += (wb * c.dlambda) * c.n;
+      largest = std::max(largest, -lambda_[l]);
+      change = std::max(change, std::fabs(c.dlambda));
+    }
+    last_sweeps_ = sweep + 1;
+    last_residual_ = largest > 0.0 ? change / largest : 0.0;
+    if (change <= tolerance_ * largest) break;
+  }
+  const double elastic_before_j = elastic_j_;
+  elastic_j_ = 0.0;
+  double work_j = 0.0;
+  const double inv_dt2 = 1.0 / (dt_s * dt_s);
+  for (std::size_t l = 0; l < nl; ++l) {
+    const ChainmailLink& L = links_[l];
+    const double t = -lambda_[l] * inv_dt2;
+    tension_[l] = t;
+    if (t == 0.0) continue;
+    elastic_j_ += 0.5 * t * t / link_k_[l];
+    max_strain_seen_ = std::max(max_strain_seen_, t / (link_k_[l] * L.rest_length_m));
+    const k::Vec3 d = x_[L.b] - x_[L.a];
+    const k::Vec3 u = (1.0 / k::norm(d)) * d;  // the force on a: +t u, on b: -t u
+    work_j += t * (k::dot(u, x_[L.a] - x_start_[L.a]) - k::dot(u, x_[L.b] - x_start_[L.b]));
+  }
+  dissipated_j_ += -work_j - (elastic_j_ - elastic_before_j);
+  max_sweeps_seen_ = std::max(max_sweeps_seen_, last_sweeps_);
+  max_residual_seen_ = std::max(max_residual_seen_, last_residual_);
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (!fixed_[i]) v_[i] += (1.0 / dt_s) * (x_[i] - predicted[i]);
+}
+
 double ChainmailNet::stable_step_s() const {
+  if (compliant_) return 1e300;
   std::vector<double> row(x_.size(), 0.0);
   for (const ChainmailLink& L : links_) {
     const double kk = k_ * (1.0 / mass_[L.a] + 1.0 / mass_[L.b]);
@@ -67,8 +137,21 @@ void ChainmailNet::set_node_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps
 
 void ChainmailNet::compute_forces(k::Vec3 gravity_mps2, double dt_s) {
   for (std::size_t i = 0; i < x_.size(); ++i) f_[i] = (fixed_[i] ? k::Vec3{} : mass_[i] * gravity_mps2) + ext_[i];
-  elastic_j_ = 0.0;
   damping_power_w_ = 0.0;
+  if (compliant_) {  // the free nodes had their links in the solve; the fixed ones take the tensions here
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      const ChainmailLink& L = links_[l];
+      if (tension_[l] == 0.0 || !(fixed_[L.a] || fixed_[L.b])) continue;
+      const k::Vec3 d = x_[L.b] - x_[L.a];
+      const k::Vec3 on_a = (tension_[l] / k::norm(d)) * d;
+      if (fixed_[L.a]) f_[L.a] += on_a;
+      if (fixed_[L.b]) f_[L.b] -= on_a;
+    }
+    if (hook_) hook_(x_, v_, f_, dt_s);
+    forces_ready_ = true;
+    return;
+  }
+  elastic_j_ = 0.0;
   // Serial over links in order: deterministic. (A parallel version would
   // colour the links or gather per node, as the particle core does.)
   for (std::size_t l = 0; l < links_.size(); ++l) {
@@ -86,6 +169,7 @@ void ChainmailNet::compute_forces(k::Vec3 gravity_mps2, double dt_s) {
 
 void ChainmailNet::first_half(double dt_s, k::Vec3 gravity_mps2) {
   if (!forces_ready_) compute_forces(gravity_mps2, 0.0);
+  if (compliant_ && x_start_.size() != x_.size()) x_start_ = x_;  // the first step: where the nodes are
   damping_power_before_w_ = damping_power_w_;
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (fixed_[i]) continue;  // follows its prescribed state
@@ -94,6 +178,7 @@ void ChainmailNet::first_half(double dt_s, k::Vec3 gravity_mps2) {
              k::half_kick(v_[i].z, f_[i].z * im, dt_s)};
     x_[i] = {k::drift(x_[i].x, v_[i].x, dt_s), k::drift(x_[i].y, v_[i].y, dt_s), k::drift(x_[i].z, v_[i].z, dt_s)};
   }
+  if (compliant_) solve_compliant_links(dt_s);
 }
 
 void ChainmailNet::second_half(double dt_s, k::Vec3 gravity_mps2) {
@@ -105,6 +190,8 @@ void ChainmailNet::second_half(double dt_s, k::Vec3 gravity_mps2) {
              k::half_kick(v_[i].z, f_[i].z * im, dt_s)};
   }
   dissipated_j_ += 0.5 * (damping_power_before_w_ + damping_power_w_) * dt_s;  // trapezoid over the step
+  // The next step's start (the fixed nodes are moved on before its first half).
+  if (compliant_) x_start_ = x_;
 }
 
 double ChainmailNet::potential_energy_j(k::Vec3 gravity_mps2) const {

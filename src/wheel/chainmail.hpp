@@ -25,8 +25,27 @@ public:
   std::uint32_t add_node(k::Vec3 x_m, double mass_kg, bool fixed);
   void add_link(std::uint32_t a, std::uint32_t b, double rest_length_m);
 
-  // Link stiffness (N/m) and dashpot (N s/m); the same for every link.
+  // Link stiffness (N/m) and dashpot (N s/m); the same for every link,
+  // integrated explicitly (stable up to stable_step_s()).
   void set_link_law(double stiffness_n_per_m, double damping_ns_per_m);
+  // Compliant links instead: each link its own stiffness and dashpot (N/m,
+  // N s/m), solved implicitly within each step (kernels' compliant_link_step:
+  // stable at any step, whatever the stiffness), by Gauss-Seidel sweeps in
+  // link order until no link's multiplier changes by more than
+  // `tolerance` of the largest (or max_sweeps). stable_step_s() is then
+  // unlimited; the sweeps and the largest remaining change of the last step
+  // are reported (last_sweeps, last_residual).
+  void set_compliant_links(std::vector<double> stiffness_n_per_m, std::vector<double> damping_ns_per_m,
+                           int max_sweeps, double tolerance);
+  bool compliant() const { return compliant_; }
+  int last_sweeps() const { return last_sweeps_; }
+  double last_residual() const { return last_residual_; }
+  // Over all steps so far: the most sweeps a step took, the largest
+  // remaining relative change, and the largest elastic strain of a taut
+  // link, T / (k L) (how inextensible the taut mail was).
+  int max_sweeps() const { return max_sweeps_seen_; }
+  double max_residual() const { return max_residual_seen_; }
+  double max_link_strain() const { return max_strain_seen_; }
 
   // One velocity Verlet step under gravity (and the external forces set with
   // set_external_force, e.g. from sphere contacts): first_half (half kick
@@ -91,8 +110,13 @@ private:
     ar.field("elastic_j", s.elastic_j_); ar.field("dissipated_j", s.dissipated_j_);
     ar.field("damping_power_w", s.damping_power_w_); ar.field("damping_power_before_w", s.damping_power_before_w_);
     ar.field("forces_ready", s.forces_ready_);
+    ar.field("x_start_m", s.x_start_);
+    ar.field("last_sweeps", s.last_sweeps_); ar.field("last_residual", s.last_residual_);
+    ar.field("max_sweeps_seen", s.max_sweeps_seen_); ar.field("max_residual_seen", s.max_residual_seen_);
+    ar.field("max_strain_seen", s.max_strain_seen_);
   }
   void compute_forces(k::Vec3 gravity_mps2, double dt_s);
+  void solve_compliant_links(double dt_s);
 
   std::vector<k::Vec3> x_, v_, f_, ext_;
   std::vector<double> mass_;
@@ -101,6 +125,13 @@ private:
   std::vector<double> tension_;
   ContactHook hook_;
   double k_ = 0, c_ = 0;
+  bool compliant_ = false;
+  std::vector<double> link_k_, link_c_, lambda_;
+  std::vector<k::Vec3> x_start_;  // compliant: the nodes at the start of the step (the end of the last)
+  int max_sweeps_ = 0, last_sweeps_ = 0;
+  double tolerance_ = 0, last_residual_ = 0;
+  int max_sweeps_seen_ = 0;
+  double max_residual_seen_ = 0, max_strain_seen_ = 0;
   double elastic_j_ = 0, dissipated_j_ = 0, damping_power_w_ = 0, damping_power_before_w_ = 0;
   bool forces_ready_ = false;
 };

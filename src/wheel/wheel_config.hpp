@@ -19,6 +19,17 @@ enum class CarcassModel {
   chainmail,  // nodes with the chainmail's mass, tension-only links, beads clamped to the rim
 };
 
+// How the chainmail's taut links get their stiffness (docs/wheel.md):
+//   step_limited   the stiffest an explicit step resolves (carcass.cpp): a
+//                  numerical choice, kept to compare with earlier results;
+//   ring_geometry  the mail's own: each ring a thin circular steel ring
+//                  pulled along a diameter (Roark), the sheet's tensile
+//                  stiffness per unit width that of one ring, a link of
+//                  length L standing for a strip of width w: k = k_ring w / L
+//                  (no mesh or step in it), solved implicitly at that
+//                  stiffness (compliant links, chainmail.hpp).
+enum class LinkLaw { step_limited, ring_geometry };
+
 struct CarcassConfig {
   CarcassModel model = CarcassModel::chainmail;
   std::string material = "steel";
@@ -34,14 +45,24 @@ struct CarcassConfig {
   // and hub (rig.hpp) and 900 kg/m^3 spheres the 90 % wheel weighs 34.5 kg
   // (thesis, Table 4-1: 34.55 kg) and the 80 % wheel 32.5 kg (32.88 kg).
   double areal_density_kg_per_m2 = 5.0;
-  // Axial stiffness of one taut link, N/m. 0: the stiffest for which the net
-  // alone is stable at 4 DEM steps (carcass.cpp). The real mesh is far
-  // stiffer than an explicit step resolves; docs/wheel.md says how much the
-  // identified model depends on it.
+  // link_law step_limited only: axial stiffness of one taut link, N/m. 0:
+  // the stiffest for which the net alone is stable at 4 DEM steps
+  // (carcass.cpp), a numerical choice kept to compare with earlier results.
   double link_stiffness_n_per_m = 0.0;
   // Link dashpot as a fraction of the critical damping of two nodes on one
   // link, 2 sqrt(k m / 2): the rings' rattle and friction, ASSUMED.
   double link_damping_ratio = 0.2;
+  LinkLaw link_law = LinkLaw::ring_geometry;
+  // The rings (link_law ring_geometry): 4 mm rings (brief, thesis 1.4);
+  // ASSUMED 0.8 mm wire, the gauge that a 4-in-1 weave of 4 mm rings of
+  // stainless steel needs to weigh the 5 kg/m^2 assumed above
+  // (pi^2 d^2 rho / (2 (ID + d)) = 5.2 kg/m^2 for two rings per (ID + d)^2).
+  double ring_inner_diameter_m = 0.004;
+  double ring_wire_diameter_m = 0.0008;
+  // The compliant links' implicit solve: Gauss-Seidel sweeps until no
+  // multiplier changes by more than this fraction of the largest.
+  double link_solve_tolerance = 1e-4;
+  int link_solve_max_sweeps = 200;
   // Radius of the carcass's contact with the pad and the rim, at its nodes:
   // half the 4 mm ring size.
   double node_contact_radius_m = 0.002;

@@ -25,11 +25,11 @@ ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
 CHECKPOINT = "checkpoint.pfwstate"
 
 # A short drop of the reduced wheel (about 5 s on 2 cores): a 30 % fill, the
-# hold cut to one revolution, a 1 cm drop and 2.1 s after impact (a full
-# identification window), a checkpoint every 0.05 s simulated.
+# hold cut to one revolution, a 1 cm drop and 2.4 s after impact (a full
+# identification window and its impact detection), a checkpoint every 0.05 s simulated.
 SHORT_DROP = ["--set", "fill.fill_pct=30", "--set", "wheel_test.spin_min_s=0.05",
               "--set", "wheel_test.spin_max_s=0.1", "--set", "wheel_test.drop_height_m=0.01",
-              "--set", "wheel_test.after_impact_s=2.1", "--set", "output.checkpoint_every_s=0.05",
+              "--set", "wheel_test.after_impact_s=2.4", "--set", "output.checkpoint_every_s=0.05",
               "--set", "output.snapshot_every_steps=500"]
 SHORT_DRUM = ["--set", "time.duration_s=0.3", "--set", "output.checkpoint_every_s=0.02",
               "--set", "output.snapshot_every_steps=400", "--set", "output.series_every_steps=10"]

@@ -69,8 +69,10 @@ if(PFW_CLI_RUN_READY)
   pfw_bad_config(wheel_aliasing ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
                  "wheel_test.anti_alias_cutoff_hz: value '300': must be below the Nyquist frequency"
                  "wheel_test.anti_alias_cutoff_hz=300")
-  pfw_bad_config(wheel_links_too_stiff ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
-                 "carcass.link_stiffness_n_per_m: value '1e+09': the chainmail's links are too stiff for the step"
+  pfw_bad_config(wheel_links_too_stiff wheel_step_limited_links.yaml
+                 "carcass.link_stiffness_n_per_m: value '1e+09': the chainmail's links are too stiff for the step")
+  pfw_bad_config(wheel_link_stiffness_needs_step_limited ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
+                 "carcass.link_stiffness_n_per_m: value '1e+09': applies to carcass.link_law step_limited only"
                  "carcass.link_stiffness_n_per_m=1e9")
   pfw_bad_config(wheel_unknown_material ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
                  "pad.material: value 'rubber': no material of that name" "pad.material=rubber")

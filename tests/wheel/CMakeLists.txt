@@ -1,4 +1,8 @@
-add_executable(pfw_wheel_tests test_carcass_mesh.cpp test_chainmail.cpp test_spin_up.cpp test_escape.cpp test_saved_state.cpp)
+add_executable(pfw_wheel_tests test_carcass_mesh.cpp test_chainmail.cpp test_spin_up.cpp test_escape.cpp test_saved_state.cpp test_link_law.cpp)
 target_link_libraries(pfw_wheel_tests PRIVATE pfw_wheel pfw_io pfw_flags GTest::gtest_main)
 target_compile_definitions(pfw_wheel_tests PRIVATE PFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pfw_wheel_tests PROPERTIES LABELS "wheel;physics" DISCOVERY_TIMEOUT 60)
+# The same drop at two steps, ensembles of 5 (issue 12 part 1; about 12 minutes): label long.
+add_test(NAME wheel.link_law_two_steps
+         COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/link_law_two_steps.py $<TARGET_FILE:pfwheel>)
+set_tests_properties(wheel.link_law_two_steps PROPERTIES LABELS "long;wheel;physics" TIMEOUT 1800)

@@ -88,5 +88,79 @@ TEST(Chainmail, SlackLinkExertsNoForceAndTautLinkPulls) {
   EXPECT_EQ(closing.tension_n, 0.0);
 }
 
+// Compliant links (link_law ring_geometry): the link's own stiffness,
+// integrated implicitly, so the step is chosen for accuracy and never sets the
+// stiffness. A mass m hung from a fixed node by one link of stiffness k
+// settles at the static stretch m g / k, the same at a step that resolves the
+// link's period and at one 20 times beyond the explicit limit.
+TEST(Chainmail, CompliantLinkHoldsTheStaticStretchOfItsOwnStiffnessAtAnyStep) {
+  const double m = 2e-3, k = 2e6, l0 = 0.03, g = 9.81;  // a carcass node, a ring-geometry link
+  const double explicit_limit_s = 2.0 / std::sqrt(k / m);  // 6.3e-5 s
+  for (double dt : {0.05 * explicit_limit_s, 20.0 * explicit_limit_s}) {
+    ChainmailNet net;
+    net.add_node({0, 0, 0}, 1.0, true);
+    net.add_node({0, -l0, 0}, m, false);
+    net.add_link(0, 1, l0);
+    // Critically damped, so that both steps settle within the run.
+    net.set_compliant_links({k}, {2.0 * std::sqrt(k * m)}, 100, 1e-12);
+    for (int i = 0; i < 20000; ++i) net.step(dt, {0, -g, 0});
+    const double stretch = -net.positions()[1].y - l0;
+    // The implicit solve's error at rest is its tolerance (1e-12 of the
+    // tension); the run is 50-2000 link periods, far past the settling.
+    EXPECT_NEAR(stretch, m * g / k, 1e-6 * m * g / k) << "dt " << dt;
+    EXPECT_NEAR(net.tensions()[0], m * g, 1e-6 * m * g) << "dt " << dt;
+  }
+}
+
+// Undamped and resolved (dt = T / 200), the link oscillates at its own
+// frequency sqrt(k / m), and it never pushes; far beyond the explicit limit
+// the solve stays bounded (an explicit spring would blow up at 1.01 x it):
+// the kinetic energy never exceeds the initial elastic energy.
+TEST(Chainmail, CompliantLinkRingsAtItsOwnFrequencyAndStaysBoundedBeyondTheExplicitLimit) {
+  const double m = 2e-3, k = 2e6, l0 = 0.03, stretch0 = 1e-5;
+  const double w = std::sqrt(k / m), period = 2.0 * 3.141592653589793 / w;
+  {
+    ChainmailNet net;
+    net.add_node({0, 0, 0}, 1.0, true);
+    net.add_node({0, -(l0 + stretch0), 0}, m, false);
+    net.add_link(0, 1, l0);
+    net.set_compliant_links({k}, {0.0}, 100, 1e-12);
+    const double dt = period / 200.0;
+    // The link is taut only while stretched: from the release at +stretch0
+    // it pulls the mass back to the rest length in a quarter period, then
+    // goes slack and the mass coasts. Time to the rest length:
+    double t = 0;
+    while (-net.positions()[1].y > l0) { net.step(dt, {0, 0, 0}); t += dt; }
+    // A quarter period to within two steps (the crossing is found to a step).
+    EXPECT_NEAR(t, 0.25 * period, 2.0 * dt);
+    // Slack now: no tension, and the mass leaves at the speed the stretch
+    // gave it, less the implicit solve's damping: like backward Euler it
+    // takes (w dt)^2 / 2 of the amplitude per step (2.4 % over these 50
+    // steps; why a link's own kHz mode, unresolved by any DEM step, is
+    // damped out by the solve: docs/wheel.md). 0.5 % is the bound on what
+    // else the quarter period's two-step crossing and the slack step add.
+    const double steps = std::round(t / dt);
+    net.step(dt, {0, 0, 0});
+    EXPECT_EQ(net.tensions()[0], 0.0);
+    const double expected = w * stretch0 * std::exp(-0.5 * (w * dt) * (w * dt) * steps);
+    EXPECT_NEAR(net.velocities()[1].y, expected, 0.005 * w * stretch0);
+  }
+  {
+    ChainmailNet net;
+    net.add_node({0, 0, 0}, 1.0, true);
+    net.add_node({0, -(l0 + stretch0), 0}, m, false);
+    net.add_link(0, 1, l0);
+    net.set_compliant_links({k}, {0.0}, 100, 1e-12);
+    const double dt = 20.0 * 2.0 / w;
+    const double e0 = 0.5 * k * stretch0 * stretch0;
+    double ke_max = 0;
+    for (int i = 0; i < 1000; ++i) {
+      net.step(dt, {0, 0, 0});
+      ke_max = std::max(ke_max, net.kinetic_energy_j());
+    }
+    EXPECT_LE(ke_max, e0 * (1.0 + 1e-9));
+  }
+}
+
 }  // namespace
 }  // namespace pfw::wheel

@@ -17,10 +17,11 @@
 namespace pfw::wheel {
 namespace {
 
-WheelRunConfig short_drop() {
+WheelRunConfig short_drop(const std::string& link_law = "step_limited") {
   return io::load_wheel_config(PFW_SOURCE_DIR "/configs/rdt/small.yaml",
                                {"fill.fill_pct=30", "wheel_test.spin_min_s=0.05", "wheel_test.spin_max_s=0.1",
-                                "wheel_test.drop_height_m=0.01", "wheel_test.after_impact_s=0.06"});
+                                "wheel_test.drop_height_m=0.01", "wheel_test.after_impact_s=0.06",
+                                "carcass.link_law=" + link_law});
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -49,8 +50,8 @@ void expect_same(const RollingDrop& a, const RollingDrop& b) {
   EXPECT_EQ(a.sim().neighbour_builds(), b.sim().neighbour_builds());
 }
 
-TEST(SavedState, ADropGoesOnBitForBitFromAStateSavedInTheHoldAndAfterImpact) {
-  const WheelRunConfig cfg = short_drop();
+void saved_and_resumed(const std::string& link_law) {
+  const WheelRunConfig cfg = short_drop(link_law);
   RollingDrop whole(cfg);
   std::string in_hold, after_impact;
   std::int64_t hold_step = 0, impact_step = 0;
@@ -86,6 +87,11 @@ TEST(SavedState, ADropGoesOnBitForBitFromAStateSavedInTheHoldAndAfterImpact) {
     EXPECT_EQ(resumed.impact_time_s(), whole.impact_time_s());
   }
 }
+
+TEST(SavedState, ADropGoesOnBitForBitFromAStateSavedInTheHoldAndAfterImpact) { saved_and_resumed("step_limited"); }
+
+// The compliant links' solve carries the nodes' positions at the step's start.
+TEST(SavedState, TheSameWithTheRingGeometryLinks) { saved_and_resumed("ring_geometry"); }
 
 // A state saved from another wheel (here: another fill) is refused with a
 // message, not loaded into arrays of the wrong size.

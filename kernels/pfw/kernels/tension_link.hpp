@@ -34,3 +34,39 @@ PFW_HD inline LinkForce tension_link(Vec3 xa, Vec3 xb, Vec3 va, Vec3 vb, double 
 }
 
 }  // namespace pfw::k
+
+namespace pfw::k {
+
+// One Gauss-Seidel update of a tension-only compliant link in an implicit
+// (XPBD, Macklin, Mueller & Chentanez 2016, eqs. 18 and 26) solve of a step of
+// dt: the link's stiffness k enters as the compliance 1 / (k dt^2) and its
+// dashpot c as gamma = c / (k dt), so a link far stiffer than the step
+// resolves is integrated stably, at its own stiffness. lambda is the
+// link's accumulated multiplier of the step (<= 0: tension only; the
+// tension is -lambda / dt^2); xa0, xb0 the nodes at the step's start; wa, wb
+// the inverse masses (0 for a fixed node). Returns the increment of lambda
+// and the unit vector a -> b; node a moves by -wa dl n, b by +wb dl n.
+struct LinkCorrection {
+  double dlambda = 0;
+  Vec3 n;
+};
+PFW_HD inline LinkCorrection compliant_link_step(Vec3 xa, Vec3 xb, Vec3 xa0, Vec3 xb0, double wa, double wb,
+                                                 double rest_length_m, double stiffness_n_per_m,
+                                                 double damping_ns_per_m, double dt_s, double lambda) {
+  LinkCorrection out;
+  const Vec3 d = xb - xa;
+  const double len = norm(d);
+  if (len == 0.0 || wa + wb == 0.0) return out;
+  const double c = len - rest_length_m;
+  if (c <= 0.0 && lambda == 0.0) return out;  // slack and never pulled this step
+  out.n = (1.0 / len) * d;
+  const double alpha = 1.0 / (stiffness_n_per_m * dt_s * dt_s);
+  const double gamma = damping_ns_per_m / (stiffness_n_per_m * dt_s);
+  const double moved = dot(out.n, (xb - xb0) - (xa - xa0));
+  double dl = (-c - alpha * lambda - gamma * moved) / ((1.0 + gamma) * (wa + wb) + alpha);
+  if (lambda + dl > 0.0) dl = -lambda;  // a link never pushes
+  out.dlambda = dl;
+  return out;
+}
+
+}  // namespace pfw::k
