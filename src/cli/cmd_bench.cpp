@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.hpp"
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
 #include "io/config_load.hpp"
@@ -111,15 +112,15 @@ int bench_command(const BenchArgs& a) {
   j["stage_seconds"] = run::stage_seconds_json(sim.timing() - split0);
   j.update(b.facts());
   if (a.json) {
-    std::cout << j.dump() << "\n";
+    std::cout << json_text(j, -1) << "\n";
   } else {
     std::printf("  %lld steps in %.3f s: %.3g particle-steps/s, %.2f contacts/particle, %lld rebuilds, peak RSS %.1f MB, contact law %s\n",
                 static_cast<long long>(steps), seconds, j["particle_steps_per_s"].get<double>(),
                 j["contacts_per_particle"].get<double>(), static_cast<long long>(sim.neighbour_builds() - builds0),
                 run::peak_rss_mb(), sim.contact_law_isa());
-    std::printf("  time split (DEM): %s\n", j["stage_seconds"].dump().c_str());
+    std::printf("  time split (DEM): %s\n", json_text(j["stage_seconds"], -1).c_str());
     if (drop) std::printf("  time split (drop test, phase %s at the end): %s\n", j["drop_phase"].get<std::string>().c_str(),
-                          j["drop_stage_seconds"].dump().c_str());
+                          json_text(j["drop_stage_seconds"], -1).c_str());
   }
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/json_text.hpp"
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
 #include "diagnose/diagnose.hpp"
@@ -197,7 +198,7 @@ int identify_model(const std::vector<std::string>& records, const std::string& m
       if (!f.note.empty()) m["note"] = f.note;
       out["records"].push_back(json{{"file", file}, {"model", m}});
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
   } else {
     for (const auto& [file, f] : fits) {
       std::printf("%s: model %s, residual rms %.4g m/s^2%s\n", file.c_str(), f.name.c_str(), f.residual.rms_mps2,
@@ -235,7 +236,7 @@ void register_diagnose(CLI::App& app, int& exit_code) {
     std::vector<ident::Record> recs;
     for (const auto& path : args->records) recs.push_back(io::read_record_any(path));
     const auto d = diagnose::diagnose(recs, opt);
-    if (args->json) std::cout << diagnosis_json(d, opt).dump(2) << "\n";
+    if (args->json) std::cout << json_text(diagnosis_json(d, opt)) << "\n";
     else print_text(d);
     exit_code = kExitOk;
   });

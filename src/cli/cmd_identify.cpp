@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/json_text.hpp"
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
 #include "diagnose/diagnose.hpp"
@@ -173,7 +174,7 @@ void register_identify(CLI::App& app, int& exit_code) {
       out["records"] = json::array();
       for (std::size_t i = 0; i < res.size(); ++i) out["records"].push_back(record_json(res[i], recs[i]));
       if (batch) out["batch"] = batch_json(*batch, opt.method);
-      std::cout << out.dump(2) << "\n";
+      std::cout << json_text(out) << "\n";
     } else {
       print_table(res, batch, opt.method);
     }

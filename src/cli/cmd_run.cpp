@@ -35,6 +35,9 @@ int run_scene(const run::RunRequest& req) {
                 r.scene().config.time.duration_s, r.out_dir().string().c_str());
   }
   const run::RunResult res = r.execute();
+  if (res.exit_code == run::kExitRunStopped)
+    std::fprintf(stderr, "pfwheel: the run stopped itself (exit %d): %s\n", run::kExitRunStopped,
+                 res.summary.status.c_str());
   if (!req.quiet) {
     print_result_line(res.summary);
     const EnergyLedger e = sim.energy();
@@ -92,8 +95,8 @@ int run_drop(const run::RunRequest& req) {
     std::fprintf(stderr, "pfwheel: %lld spheres left the carcass at t = %.4g s: the run stopped (exit %d)\n",
                  static_cast<long long>(res.escaped), sum.simulated_seconds, run::kExitRunStopped);
   else if (res.exit_code == run::kExitRunStopped)
-    std::fprintf(stderr, "pfwheel: the drop test stopped at t = %.4g s: %s (exit %d)\n", sum.simulated_seconds,
-                 sum.status.c_str(), run::kExitRunStopped);
+    std::fprintf(stderr, "pfwheel: the drop test stopped itself at t = %.4g s (exit %d): %s\n", sum.simulated_seconds,
+                 run::kExitRunStopped, sum.status.c_str());
   return res.exit_code;
 }
 

@@ -52,6 +52,11 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, MaterialTab
   for (std::size_t wi = 0; wi < walls_.size(); ++wi)
     if (walls_[wi].deformable) mesh_node_forces_[wi].assign(walls_[wi].vertices_m.size(), k::Vec3{});
   for (double r : parts_.radius_m) rmax_m_ = std::max(rmax_m_, r);
+  speed_bound_mps_ = 1e300;
+  for (int sp : parts_.species) {
+    const MaterialConfig& m = mats_.material(sp);
+    speed_bound_mps_ = std::min(speed_bound_mps_, 0.5 * std::sqrt(m.youngs_modulus_pa / m.density_kg_per_m3));
+  }
   rolling_ = mats_.any_rolling();
   wall_slots_.assign(parts_.size() * kWallSlots, WallSlot{});
   wall_slots_used_.assign(parts_.size(), 0);
@@ -568,6 +573,27 @@ void Simulation::set_mesh_nodes(std::size_t wall, const std::vector<k::Vec3>& po
     throw std::logic_error("Simulation::set_mesh_nodes: wall '" + w.name + "' is not deformable or sizes differ");
   w.vertices_m = positions_m;
   w.vertex_velocities_mps = velocities_mps;
+}
+
+std::string Simulation::instability() const {
+  const Particles& q = parts_;
+  const double bound2 = speed_bound_mps_ * speed_bound_mps_;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double v2 = q.vx_mps[i] * q.vx_mps[i] + q.vy_mps[i] * q.vy_mps[i] + q.vz_mps[i] * q.vz_mps[i];
+    const double w2 = q.wx_radps[i] * q.wx_radps[i] + q.wy_radps[i] * q.wy_radps[i] + q.wz_radps[i] * q.wz_radps[i];
+    const bool finite = std::isfinite(q.x_m[i]) && std::isfinite(q.y_m[i]) && std::isfinite(q.z_m[i]) &&
+                        std::isfinite(v2) && std::isfinite(w2);
+    if (!finite)
+      return "particle id " + std::to_string(q.id[i]) +
+             ": its state is not finite (NaN or infinite): the step is too long for its contacts (a stiffer "
+             "material or a faster impact than the time step was chosen for), or a force or gravity too large";
+    if (v2 > bound2)
+      return "particle id " + std::to_string(q.id[i]) + " moves at " + std::to_string(std::sqrt(v2)) +
+             " m/s, above the bound of " + std::to_string(speed_bound_mps_) +
+             " m/s (half the elastic wave speed of the softest particle material): the time step may be too long "
+             "against the Rayleigh limit, a stiffness too high, or a wall moving too fast";
+  }
+  return {};
 }
 
 EnergyLedger Simulation::energy() const {

@@ -125,6 +125,16 @@ public:
   void save_state(state::Writer& w) const;
   void load_state(state::Reader& r);
 
+  // The instability guard (docs/reliability.md): an empty string while every
+  // particle's position, velocity and angular velocity are finite and every
+  // speed is below the bound; else what broke, naming the particle (its id)
+  // and the likely cause. The bound: half the slowest elastic wave speed
+  // sqrt(E / rho) of the particle materials: Hertz's quasi-static contact
+  // holds for impacts far slower than that (Johnson, Contact Mechanics,
+  // ch. 11), so a sphere beyond it is outside every contact law here.
+  std::string instability() const;
+  double speed_bound_mps() const { return speed_bound_mps_; }
+
   // Coupling to bodies outside the DEM (the wheel's rig and carcass). Before
   // step(), the caller sets the pose of each driven wall and the vertices of
   // each deformable mesh at the step's end time; after it, it reads the
@@ -232,6 +242,7 @@ private:
   bool particles_within_skins_ = false;  // set by needs_rebuild()
   bool any_mesh_ = false;
   double rmax_m_ = 0;
+  double speed_bound_mps_ = 0;
 
   std::vector<Sums> pair_block_sums_, part_block_sums_;
   std::vector<WallLoad> part_block_loads_;      // walls_.size() per particle block

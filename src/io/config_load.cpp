@@ -228,6 +228,11 @@ void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std
     ctx.fail("wheel_test.anti_alias_cutoff_hz", schema::format_number(w.drop.anti_alias_cutoff_hz),
              "must be below the Nyquist frequency, wheel_test.sample_rate_hz / 2 = " +
                  schema::format_number(0.5 * w.drop.sample_rate_hz) + " Hz");
+  if (!(w.gravity_mps2[1] < 0.0) || w.gravity_mps2[0] != 0.0 || w.gravity_mps2[2] != 0.0)
+    ctx.fail("gravity_mps2",
+             "[" + schema::format_number(w.gravity_mps2[0]) + ", " + schema::format_number(w.gravity_mps2[1]) + ", " +
+                 schema::format_number(w.gravity_mps2[2]) + "]",
+             "a drop test needs gravity along -y, [0, -g, 0] with g > 0 (the wheel falls onto the pad below it)");
   if (w.carcass.link_law == wheel::LinkLaw::ring_geometry && w.carcass.link_stiffness_n_per_m != 0.0)
     ctx.fail("carcass.link_stiffness_n_per_m", schema::format_number(w.carcass.link_stiffness_n_per_m),
              "applies to carcass.link_law step_limited only (ring_geometry takes the rings' own stiffness)");

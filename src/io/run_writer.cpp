@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.hpp"
+#include "common/json_text.hpp"
 #include "common/input_error.hpp"
 #include "common/state_archive.hpp"
 #include "io/checkpoint.hpp"
@@ -540,9 +541,10 @@ void RunWriter::finish(const RunSummary& s) {
   if (m.finished) throw std::logic_error("RunWriter::finish called twice");
   // The run loop's outcomes (run/run_loop.hpp): a run that stopped itself
   // (escaped spheres, a failed drop) still gets its file and its summary.
-  if (s.status != "completed" && s.status != "interrupted" && s.status != "escaped" && s.status.rfind("failed: ", 0) != 0)
+  if (s.status != "completed" && s.status != "interrupted" && s.status != "escaped" &&
+      s.status.rfind("failed: ", 0) != 0 && s.status.rfind("unstable: ", 0) != 0)
     throw std::invalid_argument("RunWriter::finish: status '" + s.status +
-                                "' is not completed, interrupted, escaped or failed: <why>");
+                                "' is not completed, interrupted, escaped, failed: <why> or unstable: <why>");
   const hid_t root = m.file.get();
   attr_double(root, "wall_seconds", s.wall_seconds);
   attr_double(root, "simulated_seconds", s.simulated_seconds);
@@ -610,7 +612,7 @@ void RunWriter::finish(const RunSummary& s) {
 }
 
 void RunWriter::write_summary_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  write_text_atomic(path, j.dump(2) + "\n");
+  write_text_atomic(path, json_text(j) + "\n");
 }
 
 }  // namespace pfw::io

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "common/atomic_file.hpp"
+#include "common/json_text.hpp"
 #include "common/input_error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config_load.hpp"
@@ -209,7 +210,7 @@ EnsembleResult DropEnsemble::execute() {
                  {"drops", drops},
                  {"identified", stats},
                  {"wall_seconds", wall_clock_s() - t0}};
-  write_text_atomic(out_ / "ensemble.json", res.summary.dump(2) + "\n");
+  write_text_atomic(out_ / "ensemble.json", json_text(res.summary) + "\n");
   return res;
 }
 

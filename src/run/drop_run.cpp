@@ -85,6 +85,16 @@ public:
     }
   }
   void save_state(state::Writer& w) const override { state_fields(w, drop_, sensor_rows_, e0_); }
+  std::string instability() const override {
+    if (std::string what = drop_.sim().instability(); !what.empty()) return what;
+    const std::vector<k::Vec3>& x = drop_.carcass().positions();
+    const std::vector<k::Vec3>& v = drop_.carcass().velocities();
+    for (std::size_t n = 0; n < x.size(); ++n)
+      if (!std::isfinite(x[n].x + x[n].y + x[n].z + v[n].x + v[n].y + v[n].z))
+        return "carcass node " + std::to_string(n) +
+               ": its state is not finite: a contact of the node (pad, rim, spheres) too stiff for the step";
+    return {};
+  }
   const wheel::SystemEnergy& start_energy() const { return e0_; }
 
   void step() override { drop_.step(); }

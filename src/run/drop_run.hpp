@@ -18,9 +18,6 @@
 
 namespace pfw::run {
 
-// Exit status of a run that stopped itself: spheres left the carcass, or the
-// drop failed (the wheel never reached the pad); its summary.json says which.
-inline constexpr int kExitRunStopped = 3;
 
 struct DropRunResult : RunResult {
   std::optional<ident::IdentResult> identified;  // none when the record has no full window

@@ -13,6 +13,11 @@
 
 namespace pfw::run {
 
+// Exit status of a run that stopped itself: spheres left the carcass, the
+// drop failed (the wheel never reached the pad) or the instability guard
+// fired; its summary.json says which.
+inline constexpr int kExitRunStopped = 3;
+
 // threads <= 0: leave OpenMP's default (OMP_NUM_THREADS or all cores).
 int set_threads(int threads);
 

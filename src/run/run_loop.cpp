@@ -14,12 +14,14 @@ namespace {
 struct LoopState {
   std::int64_t last_series = 0, last_snapshot = 0;
   double next_checkpoint_s = 0;
+  double last_checkpoint_s = -1;  // simulated time of the last checkpoint (< 0: none yet)
   double wall_s_before = 0;  // wall time of the sessions before (up to their last checkpoint)
   template <class Archive, class Self>
   static void fields(Archive& ar, Self& s) {
     ar.field("last_series", s.last_series);
     ar.field("last_snapshot", s.last_snapshot);
     ar.field("next_checkpoint_s", s.next_checkpoint_s);
+    ar.field("last_checkpoint_s", s.last_checkpoint_s);
     ar.field("wall_s_before", s.wall_s_before);
   }
 };
@@ -42,6 +44,20 @@ void checkpoint(const SteppedRun& run, io::RunWriter& writer, const CheckpointPl
   c.loop_state = l.take();
   c.run_state = r.take();
   io::write_checkpoint(plan.file, c);
+}
+
+// The guard's message: where it fired and the checkpoint to go back to.
+std::string unstable_status(const SteppedRun& run, const std::string& what, const CheckpointPlan& plan,
+                            const LoopState& loop) {
+  std::string s = "unstable: step " + std::to_string(run.steps_done()) + " (t = " + std::to_string(run.time_s()) +
+                  " s): " + what;
+  if (loop.last_checkpoint_s >= 0.0)
+    s += "; the last checkpoint is " + plan.file.string() + ", at t = " + std::to_string(loop.last_checkpoint_s) +
+         " s (a run resumed from it repeats this one exactly: fix the cause in the config and run again, or "
+         "resume to look at the state before it)";
+  else
+    s += "; no checkpoint was written before it";
+  return s;
 }
 
 }  // namespace
@@ -67,6 +83,7 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
     loop.next_checkpoint_s = every_s;
   }
   const auto save = [&] {
+    loop.last_checkpoint_s = run.time_s();
     LoopState at = loop;
     at.wall_s_before += wall_clock_s() - t0;
     checkpoint(run, writer, plan, at);
@@ -81,6 +98,12 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
       }
       run.step();
       const std::int64_t s = run.steps_done();
+      // Every step (an O(N) scan, about 1 % of a step): the step it names is
+      // the first, and a broken state is never written as a result.
+      if (std::string what = run.instability(); !what.empty()) {
+        out.status = unstable_status(run, what, plan, loop);
+        break;
+      }
       if (s % series_every == 0) {
         run.write_series(writer);
         loop.last_series = s;

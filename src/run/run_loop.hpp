@@ -25,6 +25,9 @@ public:
   virtual bool finished() const = 0;
   // Non-empty: the run ends itself now with this status (e.g. "escaped").
   virtual std::string ended_status() const { return {}; }
+  // The instability guard: non-empty when the state has broken down (what,
+  // where and the likely cause); checked after every step.
+  virtual std::string instability() const { return {}; }
   virtual std::int64_t steps_done() const = 0;
   virtual double time_s() const = 0;
   virtual double end_time_s() const = 0;  // at most; for progress and ETA
@@ -46,7 +49,8 @@ struct CheckpointPlan {
 };
 
 struct LoopOutcome {
-  // "completed", "interrupted", a run's own ended_status(), or
+  // "completed", "interrupted", a run's own ended_status(), "unstable: <what,
+  // where, why, the checkpoint to go back to>" when the guard fired, or
   // "failed: <why>" when a step threw std::runtime_error.
   std::string status = "completed";
   double wall_s = 0;
@@ -54,6 +58,7 @@ struct LoopOutcome {
   bool completed() const { return status == "completed"; }
   bool interrupted() const { return status == "interrupted"; }
   bool failed() const { return status.rfind("failed", 0) == 0; }
+  bool unstable() const { return status.rfind("unstable", 0) == 0; }
 };
 
 // resumed_loop_state: a checkpoint's loop_state, for a run whose state (and

@@ -40,6 +40,7 @@ public:
   void write_series(io::RunWriter& w) override { w.append_series(sim_.sample()); }
   void write_snapshot(io::RunWriter& w) override { w.write_snapshot(sim_.steps_done(), sim_.time_s(), sim_.particles()); }
   void save_state(state::Writer& w) const override { w.object("dem", sim_); }
+  std::string instability() const override { return sim_.instability(); }
 
 private:
   Simulation& sim_;
@@ -112,7 +113,10 @@ RunResult SceneRun::execute() {
                {"dissipated_j", e.dissipated_total_j()},
                {"stage_seconds", stage_seconds_json(sim.timing())}};
   writer.finish(sum);
-  r.exit_code = loop.interrupted() ? kExitInterrupted : loop.completed() ? kExitOk : kExitFailure;
+  r.exit_code = loop.interrupted() ? kExitInterrupted
+                : loop.completed() ? kExitOk
+                : loop.unstable()  ? kExitRunStopped
+                                   : kExitFailure;
   return r;
 }
 

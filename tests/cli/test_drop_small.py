@@ -132,3 +132,17 @@ def test_plot_drop_writes_a_figure(drop):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert png.stat().st_size > 10_000  # a real figure, not an empty canvas
+
+
+def test_identify_json_survives_a_record_whose_metadata_is_not_utf8(drop, tmp_path):
+    """A byte that is not UTF-8 in a record's metadata (here: Latin-1 'é' in
+    the source) is written as U+FFFD in the JSON, not an internal error."""
+    out, _ = drop
+    data = (out / "record.csv").read_bytes().replace(b"# source = pfwheel", b"# source = caf\xe9 pfwheel", 1)
+    bad = tmp_path / "latin1.csv"
+    bad.write_bytes(data)
+    r = run(["identify", str(bad), "--json"])
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert j["records"][0]["zeta"] > 0
+    assert j["records"][0]["metadata"]["source"].startswith("caf\ufffd pfwheel")

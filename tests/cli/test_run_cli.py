@@ -154,3 +154,25 @@ def test_a_drop_that_fails_ends_with_exit_3_and_a_summary_that_says_why(tmp_path
     s = json.loads((out / "summary.json").read_text())
     assert s["status"].startswith("failed: ") and "max_fall_s" in s["status"]
     assert (out / "run.h5").exists() and not (out / "run.h5.partial").exists()
+
+
+def test_the_instability_guard_stops_a_run_whose_state_breaks_down(tmp_path):
+    """Gravity of 1e5 m/s^2 in the drum: in about 11 steps a sphere falls faster than
+    half the spheres' elastic wave speed. The run stops there (exit 3), names
+    the step, the particle and the likely causes, points to its last
+    checkpoint, and keeps its outputs; no row of the broken state is
+    written."""
+    out = tmp_path / "run"
+    r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", "2", "--set", "gravity_mps2=[0,-1e5,0]",
+             "--set", "time.duration_s=0.05", "--set", "output.checkpoint_every_s=0.0001",
+             "--set", "output.series_every_steps=1"])
+    assert r.returncode == 3, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    status = s["status"]
+    assert status.startswith("unstable: step ") and "particle id" in status and "above the bound" in status
+    assert "time step" in status and "checkpoint.pfwstate" in status
+    assert status in r.stderr
+    with h5py.File(out / "run.h5") as f:
+        assert f.attrs["status"] == status
+        v = np.abs(f["series/energy/kinetic_translational_j"][:])
+        assert np.all(np.isfinite(v))

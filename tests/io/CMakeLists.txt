@@ -71,6 +71,8 @@ if(PFW_CLI_RUN_READY)
                  "wheel_test.anti_alias_cutoff_hz=300")
   pfw_bad_config(wheel_links_too_stiff wheel_step_limited_links.yaml
                  "carcass.link_stiffness_n_per_m: value '1e+09': the chainmail's links are too stiff for the step")
+  pfw_bad_config(wheel_zero_gravity ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
+                 "gravity_mps2: value '[0, 0, 0]': a drop test needs gravity along -y" "gravity_mps2=[0,0,0]")
   pfw_bad_config(wheel_link_stiffness_needs_step_limited ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
                  "carcass.link_stiffness_n_per_m: value '1e+09': applies to carcass.link_law step_limited only"
                  "carcass.link_stiffness_n_per_m=1e9")

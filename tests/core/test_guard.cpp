@@ -1,0 +1,55 @@
+// The instability guard (Simulation::instability): quiet on a sane state,
+// and it names the particle whose state is not finite or whose speed is
+// beyond the bound (half the slowest elastic wave speed of the particle
+// materials).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/test_scenes.hpp"
+
+namespace pfw {
+namespace {
+
+Simulation two_spheres(double e_pa) {
+  const MaterialConfig m = testing::material(0.6, 0.4, e_pa);
+  Particles p = testing::make_particles({{{0, 0, 0}, {1, 0, 0}, {}}, {{0.1, 0, 0}, {-1, 0, 0}, {}}}, 900.0);
+  SimulationParams sp;
+  sp.step_s = 1e-5;
+  sp.skin_m = 0.003;
+  return Simulation(p, {}, MaterialTable({m}, ContactConfig{}), sp);
+}
+
+TEST(Guard, QuietOnASaneStateAndBoundByTheWaveSpeed) {
+  Simulation sim = two_spheres(1e7);
+  EXPECT_EQ(sim.instability(), "");
+  // sqrt(1e7 / 900) = 105.4 m/s: the bound is half of it.
+  EXPECT_NEAR(sim.speed_bound_mps(), 0.5 * std::sqrt(1e7 / 900.0), 1e-9);
+}
+
+TEST(Guard, NamesAParticleBeyondTheSpeedBound) {
+  Simulation sim = two_spheres(1e7);
+  sim.mutable_particles().vy_mps[1] = 1.01 * sim.speed_bound_mps();
+  const std::string what = sim.instability();
+  EXPECT_NE(what.find("particle id 2 moves at"), std::string::npos) << what;
+  EXPECT_NE(what.find("time step"), std::string::npos) << what;
+  sim.mutable_particles().vy_mps[1] = 0.99 * sim.speed_bound_mps();
+  EXPECT_EQ(sim.instability(), "");
+}
+
+TEST(Guard, NamesAParticleWhoseStateIsNotFinite) {
+  for (int field = 0; field < 3; ++field) {
+    Simulation sim = two_spheres(1e7);
+    Particles& p = sim.mutable_particles();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (field == 0) p.x_m[0] = nan;
+    if (field == 1) p.vz_mps[0] = std::numeric_limits<double>::infinity();
+    if (field == 2) p.wx_radps[0] = nan;
+    const std::string what = sim.instability();
+    EXPECT_NE(what.find("particle id 1: its state is not finite"), std::string::npos) << field << ": " << what;
+  }
+}
+
+}  // namespace
+}  // namespace pfw
