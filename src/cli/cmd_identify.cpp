@@ -52,6 +52,10 @@ json record_json(const ident::IdentResult& r, const ident::Record& rec) {
   pia["envelope_amplitude_mps2"] = r.pia.envelope.amplitude;
   pia["alpha_sigma_per_s"] = r.pia.envelope.alpha_sigma;
   pia["envelope_fit_s"] = {double(r.pia.envelope.first) / r.fs_hz, double(r.pia.envelope.last) / r.fs_hz};
+  pia["certified"] = r.pia_certified;
+  pia["at_filter_floor"] = r.pia_at_filter_floor;
+  pia["filter_floor_alpha_per_s"] = r.pia_filter_floor_alpha_per_s;
+  if (!r.pia_note.empty()) pia["note"] = r.pia_note;
   j["pia"] = pia;
   const auto& t = r.timefit;
   json tf = params_json(t.params);
@@ -104,6 +108,10 @@ void print_table(const std::vector<ident::IdentResult>& res, const std::optional
     std::printf("%-32s %8.4f %8.4f %8.4f %10.4f %12.5g %12.5g %8.3f\n", name.c_str(), p.zeta, p.fd_hz, p.fn_hz,
                 p.alpha_per_s, p.k_N_per_m, p.c_Ns_per_m, r.window_s);
   }
+  for (const auto& r : res)
+    if (m == ident::Method::pia && !r.pia_certified)
+      std::printf("note: %s: %s (timefit: zeta %.4g, fn %.4g Hz)\n", r.file.c_str(), r.pia_note.c_str(),
+                  r.timefit.params.zeta, r.timefit.params.fn_hz);
   if (batch) {
     auto row = [](const char* name, const ident::Summary& s) {
       std::printf("%-12s mean %12.5g  sd %12.5g  2-sigma [%12.5g, %12.5g]\n", name, s.mean, s.sd, s.lo_2sigma,

@@ -86,6 +86,10 @@ int run_drop(const run::RunRequest& req) {
       const ident::LsdofParams& p = res.identified->chosen();
       std::printf("  identified (%s): zeta %.4g, fd %.4g Hz, fn %.4g Hz, k %.4g N/m, c %.4g N s/m\n",
                   ident::method_name(res.identified->method), p.zeta, p.fd_hz, p.fn_hz, p.k_N_per_m, p.c_Ns_per_m);
+      const ident::LsdofParams& t = res.identified->timefit.params;
+      std::printf("  timefit beside it: zeta %.4g, fd %.4g Hz, fn %.4g Hz, k %.4g N/m\n", t.zeta, t.fd_hz, t.fn_hz,
+                  t.k_N_per_m);
+      if (!res.identified->pia_certified) std::printf("  note: %s\n", res.identified->pia_note.c_str());
     } else if (!res.identified_note.empty()) {
       std::printf("  not identified: %s\n", res.identified_note.c_str());
     }

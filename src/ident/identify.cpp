@@ -76,6 +76,30 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
   const std::vector<double> window(filtered.begin() + std::ptrdiff_t(res.impact.index),
                                    filtered.begin() + std::ptrdiff_t(res.impact.index + res.window_n));
   res.pia = run_pia(window, res.fs_hz, res.mass_kg);
+  {
+    // The filter floor: a unit impulse at the window's start, through the same filter and window.
+    std::vector<double> impulse(res.impact.index + res.window_n, 0.0);
+    impulse[res.impact.index] = 1.0;
+    const auto smeared = signal::sosfiltfilt(sos, impulse);
+    const std::vector<double> w(smeared.begin() + std::ptrdiff_t(res.impact.index), smeared.end());
+    res.pia_filter_floor_alpha_per_s = run_pia(w, res.fs_hz, res.mass_kg).params.alpha_per_s;
+    const LsdofParams& p = res.pia.params;
+    const auto short_num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.3g", v);
+      return std::string(b);
+    };
+    res.pia_at_filter_floor = p.alpha_per_s >= 0.5 * res.pia_filter_floor_alpha_per_s;
+    const bool in_grid = p.zeta <= 0.3 && p.fn_hz * (1.0 + p.zeta) < opt.cutoff_hz;
+    res.pia_certified = in_grid && !res.pia_at_filter_floor;
+    if (res.pia_at_filter_floor)
+      res.pia_note = "the PIA's decay rate " + short_num(p.alpha_per_s) + " 1/s is at least half its filter's floor (" +
+                     short_num(res.pia_filter_floor_alpha_per_s) + " 1/s for an impulse): the decay is the filter's as much "
+                     "as the record's; read the timefit";
+    else if (!in_grid)
+      res.pia_note = "outside the PIA's certified range (zeta <= 0.3, fn (1 + zeta) below the " + num(opt.cutoff_hz) +
+                     " Hz filter): zeta " + short_num(p.zeta) + ", fn " + short_num(p.fn_hz) + " Hz; read the timefit";
+  }
   TimefitInput tin;
   tin.accel = &rec.accel_mps2;
   tin.impact = res.impact.index;

@@ -40,6 +40,16 @@ struct IdentResult {
   std::size_t window_n = 0;
   PiaResult pia;
   TimefitResult timefit;
+  // Where the PIA can be trusted (docs/identification.md, "The certified
+  // set"): zeta <= 0.3 with the upper half-power frequency fn (1 + zeta)
+  // below the filter's cutoff. Its filter floor: the decay rate the PIA
+  // returns for a unit impulse through its own filter at this rate and
+  // window; a decay of half of it or more (the certified set's largest,
+  // zeta 0.3 at fn 18 Hz, is alpha 34 1/s, half the default floor) is the
+  // filter's as much as the record's.
+  double pia_filter_floor_alpha_per_s = 0;
+  bool pia_certified = false, pia_at_filter_floor = false;
+  std::string pia_note;  // why not certified; empty when it is
   const LsdofParams& chosen() const { return method == Method::timefit ? timefit.params : pia.params; }
 };
 

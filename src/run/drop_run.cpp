@@ -140,11 +140,25 @@ nlohmann::json carcass_json(const wheel::Carcass& c, const wheel::CarcassConfig&
   return j;
 }
 
+// The chosen estimator's model (the PIA: the thesis's), with the PIA and the
+// timefit side by side and whether the PIA's is within its certified range.
 nlohmann::json identified_json(const ident::IdentResult& r) {
+  const auto params = [](const ident::LsdofParams& p) {
+    return nlohmann::json{{"zeta", p.zeta},           {"fd_hz", p.fd_hz},         {"fn_hz", p.fn_hz},
+                          {"alpha_per_s", p.alpha_per_s}, {"k_N_per_m", p.k_N_per_m}, {"c_Ns_per_m", p.c_Ns_per_m}};
+  };
   const ident::LsdofParams& p = r.chosen();
-  return {{"method", ident::method_name(r.method)}, {"zeta", p.zeta},       {"fd_hz", p.fd_hz},
-          {"fn_hz", p.fn_hz},                       {"k_N_per_m", p.k_N_per_m}, {"c_Ns_per_m", p.c_Ns_per_m},
-          {"mass_kg", r.mass_kg},                   {"impact_time_s", r.impact_time_s}};
+  nlohmann::json j{{"method", ident::method_name(r.method)}, {"zeta", p.zeta},       {"fd_hz", p.fd_hz},
+                   {"fn_hz", p.fn_hz},                       {"k_N_per_m", p.k_N_per_m}, {"c_Ns_per_m", p.c_Ns_per_m},
+                   {"mass_kg", r.mass_kg},                   {"impact_time_s", r.impact_time_s}};
+  j["pia"] = params(r.pia.params);
+  j["pia"]["certified"] = r.pia_certified;
+  j["pia"]["at_filter_floor"] = r.pia_at_filter_floor;
+  j["pia"]["filter_floor_alpha_per_s"] = r.pia_filter_floor_alpha_per_s;
+  if (!r.pia_note.empty()) j["pia"]["note"] = r.pia_note;
+  j["timefit"] = params(r.timefit.params);
+  j["timefit"]["converged"] = r.timefit.converged;
+  return j;
 }
 
 }  // namespace

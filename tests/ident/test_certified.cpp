@@ -111,6 +111,33 @@ TEST(PiaBias, FilterEdge) {
   }
 }
 
+// The stage says when the PIA's result is not to be trusted: inside the
+// certified grid it is certified; at fn 25 Hz (the mode's half-power band in
+// the filter's stop band) and at zeta 0.7 it is flagged as outside; a
+// decay faster than the filter's own (fn 18 Hz, zeta 0.9: alpha 102 1/s; the
+// PIA returns 61 1/s, saturated under the floor's 71 1/s) is flagged as at
+// the filter's floor.
+TEST(PiaValidity, CertifiedInsideTheGridFlaggedOutsideAndAtTheFilterFloor) {
+  const auto ok = run(4.0, 0.1, 3);
+  EXPECT_TRUE(ok.pia_certified) << ok.pia_note;
+  EXPECT_FALSE(ok.pia_at_filter_floor);
+  EXPECT_TRUE(ok.pia_note.empty());
+  // The floor: the PIA of the filter's own impulse response (order 12 at 28 Hz, 500 Hz).
+  EXPECT_GT(ok.pia_filter_floor_alpha_per_s, 50.0);
+  EXPECT_LT(ok.pia_filter_floor_alpha_per_s, 90.0);
+  const auto edge = run(25.0, 0.3, 11);
+  EXPECT_FALSE(edge.pia_certified);
+  EXPECT_NE(edge.pia_note.find("read the timefit"), std::string::npos) << edge.pia_note;
+  const auto heavy = run(4.0, 0.7, 5);
+  EXPECT_FALSE(heavy.pia_certified) << heavy.pia.params.zeta;
+  const auto fast = run(18.0, 0.9, 7);
+  std::printf("fn 18 Hz, zeta 0.9: PIA alpha %.1f 1/s, floor %.1f 1/s\n", fast.pia.params.alpha_per_s,
+              fast.pia_filter_floor_alpha_per_s);
+  EXPECT_TRUE(fast.pia_at_filter_floor);
+  EXPECT_FALSE(fast.pia_certified);
+  EXPECT_NE(fast.pia_note.find("filter's floor"), std::string::npos) << fast.pia_note;
+}
+
 TEST(Batch, StatisticsOfRepeatedDrops) {
   std::vector<ident::IdentResult> res;
   for (unsigned seed = 1; seed <= 8; ++seed) res.push_back(run(4.0, 0.1, seed));
