@@ -169,24 +169,43 @@ void register_identify(CLI::App& app, int& exit_code) {
     opt.window_s = args->window_s;
     opt.mass_kg = args->mass_kg;
     opt.validate();
+    // One record: its error is the command's (exit 2, nothing on stdout).
+    // Several: a bad one is an error entry (and a line on stderr), the
+    // others are identified and pooled, and the exit status is 2.
     std::vector<ident::Record> recs;
     std::vector<ident::IdentResult> res;
-    for (const auto& path : args->records) {
-      recs.push_back(io::read_record_any(path));
-      res.push_back(ident::identify(recs.back(), opt));
+    std::vector<std::pair<std::size_t, std::string>> errors;  // position in the list, message
+    const bool single = args->records.size() == 1;
+    for (std::size_t i = 0; i < args->records.size(); ++i) {
+      try {
+        ident::Record rec = io::read_record_any(args->records[i]);
+        ident::IdentResult r = ident::identify(rec, opt);
+        recs.push_back(std::move(rec));
+        res.push_back(std::move(r));
+      } catch (const InputError& e) {
+        if (single) throw;
+        errors.emplace_back(i, e.what());
+        std::fprintf(stderr, "pfwheel: error: %s\n", e.what());
+      }
     }
     std::optional<ident::BatchStats> batch;
     if (res.size() > 1) batch = ident::batch_stats(res);
     if (args->json) {
       json out;
       out["records"] = json::array();
-      for (std::size_t i = 0; i < res.size(); ++i) out["records"].push_back(record_json(res[i], recs[i]));
+      std::size_t good = 0, bad = 0;
+      for (std::size_t i = 0; i < args->records.size(); ++i) {
+        if (bad < errors.size() && errors[bad].first == i)
+          out["records"].push_back({{"file", args->records[i]}, {"error", errors[bad++].second}});
+        else
+          out["records"].push_back(record_json(res[good], recs[good])), ++good;
+      }
       if (batch) out["batch"] = batch_json(*batch, opt.method);
       std::cout << json_text(out) << "\n";
-    } else {
+    } else if (!res.empty()) {
       print_table(res, batch, opt.method);
     }
-    exit_code = kExitOk;
+    exit_code = errors.empty() ? kExitOk : kExitBadInput;
   });
 }
 

@@ -87,6 +87,25 @@ Handle group(hid_t parent, const std::string& name) {
   return {check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
           H5Gclose};
 }
+// File access for a run's file: the metadata cache never evicts, so the
+// file's metadata reaches the disk only at a flush (every snapshot and
+// checkpoint) and whole; between flushes the file on disk stays as the last
+// flush left it but for raw data written past it. A kill -9 then leaves a
+// file that opens with everything up to its last flush (docs/reliability.md).
+// HDF5 allows evictions off only with the cache's automatic resizing off.
+Handle run_file_access() {
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access list"), H5Pclose);
+  H5AC_cache_config_t mdc;
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  check(H5Pget_mdc_config(fapl.get(), &mdc), "read the metadata cache config");
+  mdc.evictions_enabled = false;
+  mdc.incr_mode = H5C_incr__off;
+  mdc.flash_incr_mode = H5C_flash_incr__off;
+  mdc.decr_mode = H5C_decr__off;
+  check(H5Pset_mdc_config(fapl.get(), &mdc), "set the metadata cache config");
+  return fapl;
+}
+
 // A resumed run's writer opens what the run created before (existing = true).
 Handle group(hid_t parent, const std::string& name, bool existing) {
   if (existing && H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0)
@@ -378,7 +397,8 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   // this run's partial file and be taken for its results.
   for (const char* stale : {"run.h5", "run.xdmf", "summary.json"}) std::filesystem::remove(out_dir / stale);
 
-  m.file = Handle(check(H5Fcreate(m.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+  const Handle fapl = run_file_access();
+  m.file = Handle(check(H5Fcreate(m.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
                         "create " + m.partial.string()),
                   H5Fclose);
   const hid_t root = m.file.get();
@@ -417,7 +437,8 @@ RunWriter::RunWriter(ResumeTag, const std::filesystem::path& out_dir, const std:
     throw InputError(m.partial.string(), "", "", "missing: the run's output to resume is not in " + out_dir.string());
   {
     // The partial file must open before anything is changed in it.
-    H5E_BEGIN_TRY { m.file = Handle(H5Fopen(m.partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose); }
+    const Handle fapl = run_file_access();
+    H5E_BEGIN_TRY { m.file = Handle(H5Fopen(m.partial.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose); }
     H5E_END_TRY;
     if (m.file.get() < 0)
       throw InputError(m.partial.string(), "", "", "does not open as HDF5: the output was damaged, the run cannot be resumed");

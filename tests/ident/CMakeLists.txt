@@ -39,16 +39,13 @@ pfw_identify_refuses(too_short ${_gen}/short.csv "short.csv: line [0-9]+: too fe
                      $<TARGET_FILE:pfw_ident_tool> make ${_gen}/short.csv 4 0.1 1 1.0)
 pfw_identify_refuses(no_impact ${_gen}/noimpact.csv "noimpact.csv: line [0-9]+: no impact found"
                      $<TARGET_FILE:pfw_ident_tool> make ${_gen}/noimpact.csv 4 0.1 1 3.0 hold-only)
-# A bad record among good ones still refuses the whole batch, printing nothing.
-add_test(NAME ident_cli_bad_in_batch
-         COMMAND ${CMAKE_COMMAND}
-                 "-DCMD=$<TARGET_FILE:pfwheel>;identify;--json;${_gen}/good.csv;${_data}/bad_nan.csv" -DEXPECT_RC=2
-                 "-DEXPECT_ERR=bad_nan.csv: line 3" "-DPRE=$<TARGET_FILE:pfw_ident_tool>;make;${_gen}/good.csv;4;0.1;2"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
+# A bad record among good ones (issue 15): an error entry in the JSON, the
+# others identified and pooled, the message on stderr, exit 2
+# (check_cli_json.py). A single bad record is refused as above.
 add_test(NAME ident_cli_bad_method
          COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:pfwheel>;identify;--method;fft;${_data}/bad_nan.csv"
                  -DEXPECT_RC=2 "-DEXPECT_ERR=method" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
-set_tests_properties(ident_cli_bad_in_batch ident_cli_bad_method PROPERTIES LABELS ident)
+set_tests_properties(ident_cli_bad_method PROPERTIES LABELS ident)
 
 # A good batch: JSON with records and batch statistics.
 add_test(NAME ident_cli_json_batch

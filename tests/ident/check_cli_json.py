@@ -1,5 +1,6 @@
 """`pfwheel identify --json` on three synthetic drops: the contract's keys,
-both estimators, and the batch statistics. Standard library only."""
+both estimators, the batch statistics, and a bad record among good ones.
+Standard library only (h5py where installed)."""
 import json
 import subprocess
 import sys
@@ -30,6 +31,16 @@ for method in ("pia", "timefit"):
     for key in ("zeta", "fd_hz", "fn_hz", "alpha_per_s", "k_N_per_m", "c_Ns_per_m"):
         assert set(b[key]) == {"mean", "sd", "lo_2sigma", "hi_2sigma"}, b[key]
     assert 0 < b["zeta_normality"]["W"] <= 1
+# A bad record among good ones: an error entry in its place, the others
+# identified and pooled, the message on stderr, exit status 2.
+bad = __file__.rsplit("/", 1)[0] + "/data/bad_nan.csv"
+r = subprocess.run([pfwheel, "identify", "--json", files[0], bad, files[1]], capture_output=True, text=True)
+assert r.returncode == 2, r.returncode
+assert "bad_nan.csv: line 3" in r.stderr, r.stderr
+doc = json.loads(r.stdout)
+assert [("error" in x) for x in doc["records"]] == [False, True, False]
+assert doc["records"][1]["file"] == bad and "NaN or infinite value" in doc["records"][1]["error"]
+assert doc["batch"]["n"] == 2
 # --mass overrides; a single record has no batch.
 out = subprocess.run([pfwheel, "identify", "--json", "--mass", "10", files[0]], check=True, capture_output=True,
                      text=True).stdout
