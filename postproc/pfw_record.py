@@ -1,4 +1,5 @@
 """Reader and writer for pfwheel's drop-record CSV format (docs/identification.md).
+A library to import, not a command.
 
     # key = value        optional metadata lines before the header
     time_s,accel_mps2[,wheel_angle_rad]
@@ -6,10 +7,25 @@
     ...
 
 read_record(path) -> dict with numpy arrays "time_s", "accel_mps2", optionally
-"wheel_angle_rad", and "metadata" (dict of str -> str, unknown keys kept).
-Only numpy is needed (Debian: python3-numpy, /usr/bin/python3).
+"wheel_angle_rad", and "metadata" (dict of str -> str, unknown keys kept);
+a bad record raises RecordError naming the file, the line and the rule.
+write_record(path, rec) writes such a dict back (floats round-trip exactly);
+meta_float(rec, key, default) reads a metadata value as a number.
+
+Usage, from the repository root (or with postproc/ on sys.path):
+
+    /usr/bin/python3 -c '
+    import sys; sys.path.insert(0, "postproc")
+    import pfw_record
+    rec = pfw_record.read_record("out/rdt_small/record.csv")
+    print(len(rec["time_s"]), pfw_record.meta_float(rec, "mass_kg"))'
+
+Only numpy is needed (Debian: python3-numpy, /usr/bin/python3). The plots
+are postproc/plot_identify.py (a record and its identification) and
+postproc/plot_drop.py (a drop run's sensors).
 """
 import math
+import sys
 
 import numpy as np
 
@@ -75,3 +91,18 @@ def write_record(path, rec):
 def meta_float(rec, key, default=None):
     v = rec["metadata"].get(key)
     return default if v is None else float(v)
+
+
+def _main(argv):
+    """Run as a script: say that this is a library and how to use it; exit 0
+    for --help / -h, 2 for anything else."""
+    if argv in (["--help"], ["-h"]):
+        print(__doc__)
+        return 0
+    print("pfw_record.py: error: a library, not a command: there is nothing to run (import it, as below)\n", file=sys.stderr)
+    print(__doc__, file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv[1:]))
