@@ -8,6 +8,7 @@ add_dependencies(pfw_common pfw_version_header)
 # Dependencies point one way along the data flow:
 #   kernels -> core -> io -> cli ;  ident -> io -> cli ;  ident -> diagnose -> cli
 #   signal -> ident ;  signal -> wheel (its sensors' anti-alias filter)
+#   io, run -> sweep -> cli (a sweep starts `pfwheel run` processes)
 add_subdirectory(signal)
 add_subdirectory(core)
 add_subdirectory(rig)
@@ -16,4 +17,5 @@ add_subdirectory(ident)
 add_subdirectory(diagnose)
 add_subdirectory(io)
 add_subdirectory(run)
+add_subdirectory(sweep)
 add_subdirectory(cli)

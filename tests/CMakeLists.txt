@@ -5,7 +5,7 @@ include(GoogleTest)
 set(PFW_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/scipy/h5py")
 
 # Each area owns its subfolder and adds its own test executables there.
-foreach(area architecture kernels core wheel rig io signal ident diagnose cli perf)
+foreach(area architecture kernels core wheel rig io signal ident diagnose cli sweep perf postproc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

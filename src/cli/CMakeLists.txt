@@ -1,2 +1,2 @@
-add_executable(pfwheel main.cpp cmd_run.cpp cmd_bench.cpp cmd_identify.cpp cmd_diagnose.cpp)
-target_link_libraries(pfwheel PRIVATE pfw_common pfw_run pfw_io pfw_core pfw_rig pfw_wheel pfw_ident pfw_diagnose CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(pfwheel main.cpp cmd_run.cpp cmd_bench.cpp cmd_identify.cpp cmd_diagnose.cpp cmd_sweep.cpp)
+target_link_libraries(pfwheel PRIVATE pfw_common pfw_run pfw_io pfw_core pfw_rig pfw_wheel pfw_ident pfw_diagnose pfw_sweep CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -13,9 +13,9 @@ void register_run(CLI::App& app, int& exit_code, const std::string& command_line
 void register_bench(CLI::App& app, int& exit_code);
 void register_identify(CLI::App& app, int& exit_code);
 void register_diagnose(CLI::App& app, int& exit_code);
+void register_sweep(CLI::App& app, int& exit_code, const std::string& command_line);
 
-// argv as one line a POSIX shell reads back as the same words: words with
-// anything but [A-Za-z0-9_./=:,+@%^-] are single-quoted.
+// argv as one line a POSIX shell reads back as the same words (shell_quote).
 std::string shell_words(int argc, const char* const* argv);
 
 }  // namespace pfw::cli

@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
+#include "common/shell_quote.hpp"
 #include "pfw/version.hpp"
 #include "rig/bullet_info.hpp"
 
@@ -12,17 +13,7 @@ namespace pfw::cli {
 
 std::string shell_words(int argc, const char* const* argv) {
   std::string line;
-  for (int i = 0; i < argc; ++i) {
-    const std::string w = argv[i];
-    const bool plain = !w.empty() && w.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                                         "0123456789_./=:,+@%^-") == std::string::npos;
-    std::string q = plain ? w : "'";
-    if (!plain) {
-      for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      q += "'";
-    }
-    line += (i ? " " : "") + q;
-  }
+  for (int i = 0; i < argc; ++i) line += (i ? " " : "") + shell_quote(argv[i]);
   return line;
 }
 
@@ -40,6 +31,7 @@ int main(int argc, char** argv) {
   pfw::cli::register_bench(app, exit_code);
   pfw::cli::register_identify(app, exit_code);
   pfw::cli::register_diagnose(app, exit_code);
+  pfw::cli::register_sweep(app, exit_code, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,8 @@ add_library(pfw_io STATIC
   lammps_data.cpp
   run_writer.cpp
   checkpoint.cpp
-  record_h5.cpp)
+  record_h5.cpp
+  sweep_file.cpp
+  sweep_table.cpp)
 target_link_libraries(pfw_io PUBLIC pfw_common pfw_core pfw_ident pfw_wheel yaml-cpp nlohmann_json::nlohmann_json)
 target_link_libraries(pfw_io PRIVATE hdf5::hdf5)

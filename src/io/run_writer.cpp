@@ -14,10 +14,13 @@
 #include "common/input_error.hpp"
 #include "common/state_archive.hpp"
 #include "io/checkpoint.hpp"
+#include "io/h5_util.hpp"
 
 namespace pfw::io {
 
 namespace {
+
+using namespace h5;
 
 // The energy datasets, one per EnergyLedger field, named as the fields.
 struct EnergyField {
@@ -46,47 +49,6 @@ static_assert(sizeof(EnergyLedger) == std::size(kEnergyFields) * sizeof(double),
 // for short runs and few enough chunks for long ones.
 constexpr hsize_t kSeriesChunkRows = 1024;
 
-[[noreturn]] void h5_fail(const std::string& what) { throw std::runtime_error("HDF5: cannot " + what); }
-
-hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) h5_fail(what);
-  return id;
-}
-void check(herr_t rc, const std::string& what) {
-  if (rc < 0) h5_fail(what);
-}
-
-// An HDF5 handle closed on scope exit.
-class Handle {
-public:
-  Handle() = default;
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  ~Handle() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-  hid_t get() const { return id_; }
-
-private:
-  hid_t id_ = -1;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-Handle group(hid_t parent, const std::string& name) {
-  return {check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
-          H5Gclose};
-}
 // File access for a run's file: the metadata cache never evicts, so the
 // file's metadata reaches the disk only at a flush (every snapshot and
 // checkpoint) and whole; between flushes the file on disk stays as the last
@@ -110,64 +72,7 @@ Handle run_file_access() {
 Handle group(hid_t parent, const std::string& name, bool existing) {
   if (existing && H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0)
     return {check(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "open group " + name), H5Gclose};
-  return group(parent, name);
-}
-
-void delete_attr_if_any(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) > 0) check(H5Adelete(obj, name), std::string("replace attribute ") + name);
-}
-
-// Strings are variable-length UTF-8: h5py reads them as str, and a long
-// config text lives in the global heap (no 64 KiB attribute limit).
-void attr_string(hid_t obj, const char* name, const std::string& value) {
-  delete_attr_if_any(obj, name);
-  Handle type(check(H5Tcopy(H5T_C_S1), "copy string type"), H5Tclose);
-  check(H5Tset_size(type.get(), H5T_VARIABLE), "set string size");
-  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set string charset");
-  Handle space(check(H5Screate(H5S_SCALAR), "create scalar space"), H5Sclose);
-  Handle a(check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                 std::string("create attribute ") + name),
-           H5Aclose);
-  const char* p = value.c_str();
-  check(H5Awrite(a.get(), type.get(), &p), std::string("write attribute ") + name);
-}
-
-void attr_strings(hid_t obj, const char* name, const std::vector<std::string>& values) {
-  delete_attr_if_any(obj, name);
-  Handle type(check(H5Tcopy(H5T_C_S1), "copy string type"), H5Tclose);
-  check(H5Tset_size(type.get(), H5T_VARIABLE), "set string size");
-  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set string charset");
-  const hsize_t n = values.size();
-  Handle space(check(H5Screate_simple(1, &n, nullptr), "create space"), H5Sclose);
-  Handle a(check(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                 std::string("create attribute ") + name),
-           H5Aclose);
-  std::vector<const char*> p;
-  for (const auto& v : values) p.push_back(v.c_str());
-  if (n > 0) check(H5Awrite(a.get(), type.get(), p.data()), std::string("write attribute ") + name);
-}
-
-template <class T>
-void attr_scalar(hid_t obj, const char* name, hid_t type, T value) {
-  delete_attr_if_any(obj, name);
-  Handle space(check(H5Screate(H5S_SCALAR), "create scalar space"), H5Sclose);
-  Handle a(check(H5Acreate2(obj, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                 std::string("create attribute ") + name),
-           H5Aclose);
-  check(H5Awrite(a.get(), type, &value), std::string("write attribute ") + name);
-}
-void attr_double(hid_t obj, const char* name, double v) { attr_scalar(obj, name, H5T_NATIVE_DOUBLE, v); }
-void attr_int64(hid_t obj, const char* name, std::int64_t v) { attr_scalar(obj, name, H5T_NATIVE_INT64, v); }
-
-// A fixed-size dataset written in one go: n rows of `cols` values (cols 0: 1-D).
-void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
-                   hsize_t n, hsize_t cols) {
-  const hsize_t dims[2] = {n, cols};
-  Handle space(check(H5Screate_simple(cols ? 2 : 1, dims, nullptr), "create space"), H5Sclose);
-  Handle d(check(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                 "create dataset " + name),
-           H5Dclose);
-  if (n > 0) check(H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  return h5::group(parent, name);
 }
 
 // An extendible dataset of rows (1-D, or rows of `cols` values).

@@ -1,0 +1,6 @@
+# pfwheel sweep end to end (pytest with Debian's python3-h5py); the Slurm
+# case runs where a cluster is up (.ci/run starts one on localhost).
+add_test(NAME cli.sweep
+         COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py)
+set_tests_properties(cli.sweep PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;sweep" TIMEOUT 900)
