@@ -49,6 +49,7 @@ rig:                            # every figure ASSUMED: src/rig/rig.hpp, docs/ri
   hub_inertia_kgm2: 0.12
   motor_max_torque_nm: 500
 wheel_test:
+  mode: drop                    # drop: the rolling drop test; spin: the hold, then the charge measured (no drop)
   rpm: 131
   drop_height_m: 0.1524         # 6 in
   spin_min_s: 1.0
@@ -60,6 +61,8 @@ wheel_test:
   anti_alias_order: 4
   anti_alias_cutoff_hz: 100
   radius_probe_angles_deg: [-90, 0, 90, 180]
+  charge_revolutions: 5         # spin runs: whole revolutions measured after the hold
+  charge_sample_deg: 5
 neighbour:
   skin_m: 0                     # 0: a quarter of the sphere diameter
 output:

@@ -3,6 +3,7 @@
 // Parses the command and prints; the runs themselves are src/run's.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 
 #include "cli/commands.hpp"
@@ -62,7 +63,10 @@ int run_drop(const run::RunRequest& req) {
   const wheel::RollingDrop& drop = r.drop();
   const wheel::WheelModel& model = drop.model();
   if (!req.quiet) {
-    std::printf("pfwheel %s: rolling drop test %s\n", kVersion, cfg.source_file.c_str());
+    std::printf("pfwheel %s: %s %s\n", kVersion,
+                cfg.drop.mode == wheel::TestMode::spin ? "spin run (the hold, then the charge measured)"
+                                                       : "rolling drop test",
+                cfg.source_file.c_str());
     std::printf("  %lld spheres (r = %.4g m, %.1f %% of %lld), carcass %s (%zu nodes, link k %.3g N/m), %d threads\n",
                 static_cast<long long>(model.spheres), model.sphere_radius_m, cfg.fill.fill_pct,
                 static_cast<long long>(cfg.fill.max_count), io::to_string(cfg.carcass.model), model.mesh.nodes_m.size(),
@@ -75,6 +79,20 @@ int run_drop(const run::RunRequest& req) {
   const io::RunSummary& sum = res.summary;
   if (!req.quiet) {
     print_result_line(sum);
+    if (cfg.drop.mode == wheel::TestMode::spin) {
+      const nlohmann::json& c = sum.extra["charge"];
+      const auto num = [&](const char* k) { return c[k].is_number() ? c[k].get<double>() : std::nan(""); };
+      std::printf("  spin run: hold %s; charge over %.3g revolutions at %.4g rpm (Fr %.3g, Davis %.4g rpm): centre "
+                  "of mass %.3g mm off the axis (drift %.3g mm, %s), granular temperature %.3g of omega R, %.3g near "
+                  "the wall, %.3g co-rotating; %lld escaped\n",
+                  drop.steady_reached() ? "steady" : "at spin_max_s, not steady", num("revolutions_measured"),
+                  num("mean_rpm"), num("froude_number"), num("davis_rpm"), num("com_offset_mm"), num("com_drift_mm"),
+                  c["steady"].get<bool>() ? "steady" : "UNSTEADY", num("granular_temperature_frac"),
+                  num("fraction_near_wall"), num("fraction_corotating"), static_cast<long long>(res.escaped));
+      std::printf("  wrote %s/run.h5, run.xdmf, summary.json\n", r.out_dir().string().c_str());
+    }
+  }
+  if (!req.quiet && cfg.drop.mode == wheel::TestMode::drop) {
     std::printf("  released at %.4g s (%s), impact at %.4g s; %lld escaped\n", drop.release_time_s(),
                 drop.steady_reached() ? "steady" : "at spin_max_s, not steady", drop.impact_time_s(),
                 static_cast<long long>(res.escaped));

@@ -1,4 +1,5 @@
 add_library(pfw_core STATIC
+  charge_measures.cpp
   materials.cpp
   neighbour_grid.cpp
   pair_forces.cpp

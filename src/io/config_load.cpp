@@ -208,6 +208,8 @@ const SceneSchema& scene_schema() {
   return s;
 }
 
+const std::vector<std::pair<std::string, wheel::TestMode>> kTestModes{
+    {"drop", wheel::TestMode::drop}, {"spin", wheel::TestMode::spin}};
 const std::vector<std::pair<std::string, wheel::LinkLaw>> kLinkLaws{
     {"step_limited", wheel::LinkLaw::step_limited}, {"ring_geometry", wheel::LinkLaw::ring_geometry}};
 const std::vector<std::pair<std::string, wheel::CarcassModel>> kCarcassModels{
@@ -244,6 +246,9 @@ void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std
              "must be at least wheel_test.spin_min_s = " + schema::format_number(w.drop.spin_min_s));
   if (w.drop.radius_probe_angles_deg.empty())
     ctx.fail("wheel_test.radius_probe_angles_deg", "[]", "must list at least one angle");
+  if (w.drop.mode == wheel::TestMode::spin && w.drop.ensemble_drops > 1)
+    ctx.fail("wheel_test.ensemble_drops", std::to_string(w.drop.ensemble_drops),
+             "must be 1 in a spin run (wheel_test.mode spin drops nothing; sweep seeds with repeats instead)");
 }
 
 // The rolling drop test's config: a document of its own (top-level key
@@ -334,7 +339,14 @@ struct WheelSchema {
                  "lab-frame angles of the carcass radius sensors, degrees (0: +x, -90: down)")
         .integer("ensemble_drops", &wheel::DropConfig::ensemble_drops, Need::optional, 1,
                  "drops of this condition, each from the one saved spun-up state (OUT/spun_up.pfwstate), released "
-                 "k / ensemble_drops of a revolution later (of 0.5 s at 0 rpm); OUT/drop_NN/ each, OUT/ensemble.json");
+                 "k / ensemble_drops of a revolution later (of 0.5 s at 0 rpm); OUT/drop_NN/ each, OUT/ensemble.json")
+        .choice("mode", &wheel::DropConfig::mode, Need::optional, kTestModes,
+                "drop: the rolling drop test; spin: the hold only, then the charge measured over "
+                "charge_revolutions (summary.json charge; docs/critical_speed.md)")
+        .integer("charge_revolutions", &wheel::DropConfig::charge_revolutions, Need::optional, 1,
+                 "spin runs: whole revolutions measured after the hold (of 0.5 s at 0 rpm)")
+        .number("charge_sample_deg", &wheel::DropConfig::charge_sample_deg, Need::optional, open_closed(0, 30),
+                "spin runs: wheel turn between charge samples, degrees (time: of 0.5 s / 72 at 0 rpm)");
     rig.vec3("pivot_m", &rig::RigConfig::pivot_m, Need::optional, VecKind::any,
              "arm hinge relative to the hub centre at the hold, m; its distance is the arm length (ASSUMED)")
         .number("accelerometer_fraction", &rig::RigConfig::accelerometer_fraction, Need::optional, open_closed(0, 1),
@@ -554,5 +566,6 @@ std::string wheel_config_reference_markdown() {
 
 const char* to_string(wheel::CarcassModel model) { return name_of(kCarcassModels, model); }
 const char* to_string(wheel::LinkLaw law) { return name_of(kLinkLaws, law); }
+const char* to_string(wheel::TestMode mode) { return name_of(kTestModes, mode); }
 
 }  // namespace pfw::io

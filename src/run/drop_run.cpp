@@ -56,16 +56,22 @@ class DropSteps : public SteppedRun {
 public:
   // The run's state: the drop's, the sensor rows already in the file and the
   // energy at the start (the balance's reference).
-  template <class Archive, class Drop, class Rows, class Energy>
-  static void state_fields(Archive& ar, Drop& drop, Rows& sensor_rows, Energy& start_energy) {
+  template <class Archive, class Drop, class Rows, class Energy, class Charge>
+  static void state_fields(Archive& ar, Drop& drop, Rows& sensor_rows, Energy& start_energy, Charge& charge) {
     ar.object("drop", drop);
     ar.field("sensor_rows", sensor_rows);
     ar.field("start_energy", start_energy);
+    ar.object("charge", charge);
   }
   // resumed: the sensor rows and start energy of a run restored from a checkpoint.
+  // charge: a spin run's measures (sampled once the hold is ready).
   DropSteps(wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg, io::RunWriter& w,
-            const std::optional<std::pair<std::size_t, wheel::SystemEnergy>>& resumed)
-      : drop_(drop) {
+            const std::optional<std::pair<std::size_t, wheel::SystemEnergy>>& resumed, ChargeMeasures& charge)
+      : drop_(drop), charge_(charge), spin_(cfg.drop.mode == wheel::TestMode::spin) {
+    const double rev_s = wheel::steady_window_s(cfg.drop);
+    sample_every_s_ = rev_s * cfg.drop.charge_sample_deg / 360.0;
+    window_s_ = rev_s * cfg.drop.charge_revolutions;
+    end_s_ = spin_ ? cfg.drop.spin_max_s + window_s_ + sample_every_s_ : drop.max_time_s();
     const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
     sensors_ = w.add_table("sensors", {{"time_s"}, {"accel_arm_mps2"}, {"accel_record_mps2"}, {"accel_centre_mps2"},
                                        {"wheel_angle_rad"}, {"wheel_speed_rpm"}, {"pad_force_n"},
@@ -84,7 +90,7 @@ public:
       e0_ = drop_.energy();
     }
   }
-  void save_state(state::Writer& w) const override { state_fields(w, drop_, sensor_rows_, e0_); }
+  void save_state(state::Writer& w) const override { state_fields(w, drop_, sensor_rows_, e0_, charge_); }
   std::string instability() const override {
     if (std::string what = drop_.sim().instability(); !what.empty()) return what;
     const std::vector<k::Vec3>& x = drop_.carcass().positions();
@@ -97,12 +103,18 @@ public:
   }
   const wheel::SystemEnergy& start_energy() const { return e0_; }
 
-  void step() override { drop_.step(); }
-  bool finished() const override { return drop_.done(); }
+  void step() override {
+    drop_.step();
+    if (spin_ && drop_.ready_to_release()) sample_charge();
+  }
+  bool finished() const override {
+    if (!spin_) return drop_.done();
+    return charge_.started() && charge_.window_s() >= window_s_ - 1e-9;
+  }
   std::string ended_status() const override { return drop_.escaped() > 0 ? "escaped" : ""; }
   std::int64_t steps_done() const override { return drop_.sim().steps_done(); }
   double time_s() const override { return drop_.sim().time_s(); }
-  double end_time_s() const override { return drop_.max_time_s(); }
+  double end_time_s() const override { return end_s_; }
   void write_series(io::RunWriter& w) override {
     w.append_series(drop_.sim().sample());
     const wheel::SystemEnergy e = drop_.energy();
@@ -121,7 +133,30 @@ public:
   }
 
 private:
+  // A sample every sample_every_s_ from the first (taken at the first step
+  // of the ready hold): the times follow from the state, so a resumed run
+  // samples where the whole one did.
+  void sample_charge() {
+    const double t = drop_.time_s();
+    if (charge_.started() &&
+        t < charge_.first_time_s() + static_cast<double>(charge_.samples()) * sample_every_s_ - 1e-12)
+      return;
+    const rig::HubState h = drop_.rig().hub();
+    const ChargeAxis axis{h.centre_m, {0, 0, 1}, h.angular_velocity_radps};
+    const wheel::CarcassMesh& mesh = drop_.model().mesh;
+    const Particles& p = drop_.sim().particles();
+    charge_.sample(p, axis, t, [&](std::size_t i) {
+      // The sphere's surface to the carcass's meridian arc (its shape at
+      // rest: the circle of radius arc_radius_m about arc_centre_radius_m).
+      const double x = p.x_m[i] - h.centre_m.x, y = p.y_m[i] - h.centre_m.y, z = p.z_m[i] - h.centre_m.z;
+      const double rho = std::sqrt(x * x + y * y) - mesh.arc_centre_radius_m;
+      return mesh.arc_radius_m - std::sqrt(rho * rho + z * z) - p.radius_m[i];
+    });
+  }
   wheel::RollingDrop& drop_;
+  ChargeMeasures& charge_;
+  bool spin_ = false;
+  double sample_every_s_ = 0, window_s_ = 0, end_s_ = 0;
   int sensors_ = 0, wheel_ = 0;
   std::size_t sensor_rows_ = 0;
   wheel::SystemEnergy e0_;
@@ -201,6 +236,12 @@ DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) 
   }
   threads_ = set_threads(request_.threads);
   drop_ = std::make_unique<wheel::RollingDrop>(cfg_);
+  if (cfg_.drop.mode == wheel::TestMode::spin) {
+    if (start) throw InputError(cfg_.source_file, "wheel_test.mode", "spin", "a spin run is not a drop of an ensemble");
+    drop_->hold_until_ready();  // never released (a resumed run's flag comes back with its state)
+    // Within 2 sphere diameters of the carcass (issue 14's fraction_near_wall).
+    charge_ = ChargeMeasures(cfg_.carcass.outer_radius_m, 4.0 * drop_->model().sphere_radius_m);
+  }
   if (start) {  // resumed, the member's own checkpoint holds its state
     if (!resumed_) {
       try {
@@ -217,7 +258,7 @@ DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) 
   if (resumed_) {  // before anything is written: a checkpoint that does not fit stops here
     try {
       state::Reader r(resumed_->run_state, (out_ / io::kCheckpointFileName).string());
-      DropSteps::state_fields(r, *drop_, resumed_sensor_rows_, resumed_start_energy_);
+      DropSteps::state_fields(r, *drop_, resumed_sensor_rows_, resumed_start_energy_, charge_);
     } catch (const state::MismatchError& e) {
       throw InputError((out_ / io::kCheckpointFileName).string(), "", "",
                        std::string("does not fit the run it names: ") + e.what());
@@ -227,6 +268,33 @@ DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) 
 }
 
 DropRun::~DropRun() = default;
+
+nlohmann::json charge_json(const ChargeResult& c, const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg) {
+  const double g = cfg.gravity_magnitude_mps2();
+  const double r_m = cfg.carcass.outer_radius_m;
+  const double w = std::fabs(c.mean_omega_radps);
+  const auto finite_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  // Unsteady: the charge's centre moved by more than a tenth of its offset
+  // and more than half a sphere radius between the window's halves.
+  const double drift_limit_mm = std::max(0.1 * c.com_offset_mm, 0.5e3 * drop.model().sphere_radius_m);
+  return {{"com_offset_mm", c.com_offset_mm},
+          {"com_drift_mm", finite_or_null(c.com_drift_mm)},
+          {"steady", std::isfinite(c.com_drift_mm) && c.com_drift_mm <= drift_limit_mm},
+          {"steady_drift_limit_mm", drift_limit_mm},
+          {"granular_temperature_mps", c.granular_temperature_mps},
+          {"granular_temperature_frac", finite_or_null(c.granular_temperature_frac)},
+          {"fraction_near_wall", c.fraction_near_wall},
+          {"fraction_corotating", finite_or_null(c.fraction_corotating)},
+          {"revolutions_measured", c.revolutions_measured},
+          {"window_s", c.window_s},
+          {"window_start_s", c.samples > 0 ? drop.time_s() - c.window_s : 0.0},
+          {"samples", c.samples},
+          {"mean_rpm", units::radps_to_rpm(c.mean_omega_radps)},
+          {"reference_radius_m", r_m},
+          {"froude_number", w * w * r_m / g},
+          {"davis_rpm", units::radps_to_rpm(std::sqrt(g / r_m))},
+          {"near_wall_gap_m", 4.0 * drop.model().sphere_radius_m}};
+}
 
 DropRunResult DropRun::execute() {
   wheel::RollingDrop& drop = *drop_;
@@ -239,7 +307,7 @@ DropRunResult DropRun::execute() {
   io::RunWriter& writer = *writer_ptr;
   std::optional<std::pair<std::size_t, wheel::SystemEnergy>> restored;
   if (resumed_) restored.emplace(resumed_sensor_rows_, resumed_start_energy_);
-  DropSteps steps(drop, cfg_, writer, restored);
+  DropSteps steps(drop, cfg_, writer, restored, charge_);
   const CheckpointPlan plan{out_ / io::kCheckpointFileName, cfg_.output.checkpoint_every_s, "drop", cfg_.source_file,
                             cfg_.source_text};
   const LoopOutcome loop = run_loop(steps, writer, cfg_.output, request_.quiet, plan,
@@ -286,6 +354,9 @@ DropRunResult DropRun::execute() {
                {"peak_rss_mb", peak_rss_mb()},
                {"stage_seconds_by_phase", stage_seconds_by_phase_json(drop)}};
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
+  sum.extra["mode"] = io::to_string(cfg_.drop.mode);
+  sum.extra["gravity_mps2"] = cfg_.gravity_magnitude_mps2();  // |g|, m/s^2
+  if (cfg_.drop.mode == wheel::TestMode::spin) sum.extra["charge"] = charge_json(charge_.result(), drop, cfg_);
   if (member_) {
     sum.extra["ensemble"] = {{"spun_up_state", member_->source},
                              {"release_delay_s", member_->release_delay_s},

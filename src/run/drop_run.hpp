@@ -1,7 +1,9 @@
 #pragma once
 // A rolling drop test run (`pfwheel run` on a config with `wheel_test:`): the
 // test in silico through the run loop, then its virtual record and the
-// identification stage on it, as the measured records go through it.
+// identification stage on it, as the measured records go through it. With
+// wheel_test.mode spin, a spin run: the same wheel held and spun, its charge
+// measured over whole revolutions after the hold (summary.json `charge`).
 // Writes OUT/run.h5 (+ run.xdmf), OUT/record.csv (the accelerometer in the
 // record interchange format) and OUT/summary.json with the identified model.
 #include <filesystem>
@@ -9,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "core/charge_measures.hpp"
 #include "ident/identify.hpp"
 #include "io/checkpoint.hpp"
 #include "ident/record.hpp"
@@ -66,6 +69,11 @@ private:
   std::optional<EnsembleStart> member_;    // an ensemble's drop
   std::size_t resumed_sensor_rows_ = 0;
   wheel::SystemEnergy resumed_start_energy_;
+  ChargeMeasures charge_;  // spin runs (wheel_test.mode spin)
 };
+
+// A spin run's charge measures as summary.json's `charge` (with the Froude
+// number and Davis' speed of the measured mean speed, and the steadiness flag).
+nlohmann::json charge_json(const ChargeResult& c, const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg);
 
 }  // namespace pfw::run

@@ -60,7 +60,9 @@ json read_result(const fs::path& dir) {
   return r.is_object() ? r : read_json(dir / "ensemble.json");
 }
 
-enum class Kind { done, failed, resumable, fresh };
+// done: completed by this build. other_build: completed by another build
+// (aggregated as completed, with its code_version; run again by a sweep).
+enum class Kind { done, other_build, failed, resumable, fresh };
 
 struct TaskStatus {
   Kind kind = Kind::fresh;
@@ -77,9 +79,8 @@ TaskStatus status_of(const io::SweepSpec& spec, const SweepOptions& opt, const i
                     s.task.value("base_config", "") == spec.base_config.string();
   if (!same) return s;
   const int rc = s.task.value("exit_code", -1);
-  if (rc == 0 && s.result.is_object() && s.result.value("status", "") == "completed" &&
-      s.result.value("code_version", "") == kVersion)
-    s.kind = Kind::done;
+  if (rc == 0 && s.result.is_object() && s.result.value("status", "") == "completed")
+    s.kind = s.result.value("code_version", "") == kVersion ? Kind::done : Kind::other_build;
   else if (rc > 0 && rc != kExitInterrupted)
     s.kind = Kind::failed;  // run again from the start: its checkpoint would fail the same way
   else if (fs::exists(dir / io::kCheckpointFileName))
@@ -361,15 +362,20 @@ Aggregate aggregate(const io::SweepSpec& spec, const SweepOptions& opt) {
   Aggregate a;
   text_col("status", "completed, failed, interrupted (resumable) or not run", [&](std::size_t i) -> std::string {
     switch (st[i].kind) {
-      case Kind::done: return "completed";
+      case Kind::done:
+      case Kind::other_build: return "completed";
       case Kind::failed: return "failed";
       case Kind::resumable: return "interrupted";
       case Kind::fresh: return st[i].task.is_object() ? "unfinished" : "not run";
     }
     return "?";
   });
+  text_col("code_version", "the build that made the run (a sweep reruns what another build made)",
+           [&](std::size_t i) -> std::string {
+             return st[i].result.is_object() ? st[i].result.value("code_version", "") : "";
+           });
   for (const TaskStatus& s : st) {
-    if (s.kind == Kind::done) ++a.done;
+    if (s.kind == Kind::done || s.kind == Kind::other_build) ++a.done;
     else if (s.kind == Kind::failed) ++a.failed;
     else ++a.unfinished;
   }
@@ -383,11 +389,13 @@ Aggregate aggregate(const io::SweepSpec& spec, const SweepOptions& opt) {
     return st[i].task.is_object() ? st[i].task.value("threads", kNaN) : kNaN;
   }, false);
   text_col("error", "the failed run's error message (its stderr's last line)", [&](std::size_t i) -> std::string {
-    return st[i].kind == Kind::done || !st[i].task.is_object() ? "" : st[i].task.value("error", "");
+    const bool ok = st[i].kind == Kind::done || st[i].kind == Kind::other_build;
+    return ok || !st[i].task.is_object() ? "" : st[i].task.value("error", "");
   });
   const auto result = [&](std::size_t i) -> const json& {
     static const json none;
-    return st[i].kind == Kind::done ? st[i].result : none;  // only finished runs' numbers
+    const bool ok = st[i].kind == Kind::done || st[i].kind == Kind::other_build;
+    return ok ? st[i].result : none;  // only finished runs' numbers
   };
   for (const ResultColumn& rc : kResultColumns)
     num_col(rc.name, rc.units, rc.doc, [&](std::size_t i) {
@@ -402,12 +410,16 @@ Aggregate aggregate(const io::SweepSpec& spec, const SweepOptions& opt) {
   for (std::size_t i = 0; i < n; ++i)
     if (const json* c = at_path(result(i), "charge"); c && c->is_object())
       for (const auto& [k, v] : c->items())
-        if (v.is_number() && std::find(charge_keys.begin(), charge_keys.end(), k) == charge_keys.end())
+        if ((v.is_number() || v.is_boolean()) &&
+            std::find(charge_keys.begin(), charge_keys.end(), k) == charge_keys.end())
           charge_keys.push_back(k);
   for (const std::string& k : charge_keys) {
     const auto us = k.rfind('_');
     const std::string suffix = us == std::string::npos ? "" : k.substr(us + 1);
-    const std::string units = suffix == "mm" ? "mm" : suffix == "s" ? "s" : "1";
+    const std::map<std::string, std::string> by_suffix{{"mm", "mm"}, {"m", "m"}, {"s", "s"}, {"rpm", "rpm"},
+                                                       {"mps", "m/s"}};
+    const auto u = by_suffix.find(suffix);
+    const std::string units = u != by_suffix.end() ? u->second : "1";
     num_col("charge_" + k, units, "spin run's charge measure " + k + " (docs/sweeps.md)",
             [&](std::size_t i) { return number_at(result(i), "charge." + k); }, true);
   }
@@ -520,6 +532,7 @@ int run_local(const io::SweepSpec& spec, const SweepOptions& opt) {
     } else if (!stopped) {
       ++failed;
     }
+    aggregate(spec, opt);  // the table so far, for a look while the sweep runs
     if (!opt.quiet) {
       const std::size_t waiting = queue.size() - next;
       std::string eta;

@@ -30,6 +30,12 @@ enum class CarcassModel {
 //                  stiffness (compliant links, chainmail.hpp).
 enum class LinkLaw { step_limited, ring_geometry };
 
+// drop: the rolling drop test. spin: the hold only, the wheel never
+// released: once the hold is ready (steady, or spin_max_s), the charge is
+// measured over charge_revolutions whole revolutions (core/charge_measures.hpp)
+// and the run ends; summary.json `charge` (the critical-speed map's runs).
+enum class TestMode { drop, spin };
+
 struct CarcassConfig {
   CarcassModel model = CarcassModel::chainmail;
   std::string material = "steel";
@@ -116,6 +122,11 @@ struct DropConfig {
   // saved (OUT/spun_up.pfwstate) and each drop released from it at its own
   // wheel phase, k / ensemble_drops of a revolution later (of 0.5 s at 0 rpm).
   int ensemble_drops = 1;
+  TestMode mode = TestMode::drop;
+  // Spin runs: the measuring window after the hold, whole revolutions (of
+  // 0.5 s at 0 rpm), and the sampling, degrees of wheel turn between samples.
+  int charge_revolutions = 5;
+  double charge_sample_deg = 5.0;
 };
 
 struct WheelRunConfig {

@@ -4,3 +4,8 @@ add_test(NAME cli.sweep
          COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py)
 set_tests_properties(cli.sweep PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;sweep" TIMEOUT 900)
+# Spin runs, their charge measures and the critical speed of a tiny sweep.
+add_test(NAME cli.critical_speed
+         COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_critical_speed.py)
+set_tests_properties(cli.critical_speed PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;sweep;wheel" TIMEOUT 900)

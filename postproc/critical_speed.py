@@ -1,0 +1,324 @@
+#!/usr/bin/python3
+"""Critical speed of the wheel's charge from a sweep of spin runs (and of
+drop tests), with Davis' and Watanabe's speeds beside every estimate.
+
+Reads SWEEP_OUT/sweep.csv (pfwheel sweep; docs/sweeps.md), groups its
+completed rows by fill and gravity, and writes to --out (default SWEEP_OUT):
+
+  critical_speed.json     one entry per (fill, gravity): the estimate, its
+                          uncertainty, the grid it came from, Davis, Watanabe
+  critical_map.png        critical speed (rpm, and as Froude number) against
+                          fill per gravity, with Davis and Watanabe
+  charge_vs_froude.png    the charge measures against Fr = omega^2 R / g per
+                          gravity: whether they collapse onto one curve
+
+The charge estimator (spin runs, wheel_test.mode spin): the critical speed is
+the lowest speed at which half of the charge co-rotates with the wheel
+(charge_fraction_corotating = 0.5; a sphere co-rotates when its mean angular
+velocity about the axle over the window is within 5 % of the wheel's),
+interpolated linearly in Fr between the two grid speeds that bracket the
+first crossing. Its uncertainty is half that bracket (the grid's
+resolution), combined in quadrature with the spread of the crossing over
+repeats when the sweep has them. A group whose charge does not cross inside
+its grid gets no estimate, only "below the grid" or "above the grid":
+never an extrapolated number. Rows whose charge was still drifting
+(charge_steady 0) are flagged.
+
+The drop estimator (drop tests with an identified zeta, if the sweep has
+them): a smooth step zeta(Fr) = z_hi + (z_lo - z_hi) / (1 + exp(-(Fr - Fr_c) / w))
+fitted by least squares (scipy's curve_fit); Fr_c and its standard error.
+The charge estimator is the one reported as the critical speed: it looks at
+the charge itself, needs no drop and no identification (whose PIA is outside
+its certified range in the heavy-damping regime), and its uncertainty is
+the grid's, stated. The drop estimator is the thesis's reading (zeta falls
+at the transition) and is printed beside it as a cross-check.
+
+Davis: N_D = (30 / pi) sqrt(g / R), R the carcass's outer radius
+(reference_radius_m, 0.3048 m). Watanabe (1999):
+N_W = N_D / sqrt(sin(theta_c) sqrt(1 - J)), theta_c the dynamic angle of
+repose (--repose-deg, default 30: ASSUMED for polypropylene spheres, not
+measured here) and J the bed's fraction of the vessel's volume, taken as
+fill_pct / 100 x --bed-fraction-at-full (default 0.85: the spheres' solid
+fraction at 100 % fill, 0.53, over a random close pack's 0.62; ASSUMED).
+
+Usage:
+  /usr/bin/python3 postproc/critical_speed.py out/critical_map_small
+  /usr/bin/python3 postproc/critical_speed.py OUT --repose-deg 28 --out figs/
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+R_DEFAULT_M = 0.3048
+CROSSING = 0.5  # fraction of the charge co-rotating at the critical speed
+
+
+def davis_rpm(g, r_m):
+    return 30.0 / math.pi * math.sqrt(g / r_m)
+
+
+def watanabe_rpm(g, r_m, repose_deg, bed_fraction):
+    if not 0.0 <= bed_fraction < 1.0:
+        return float("nan")
+    return davis_rpm(g, r_m) / math.sqrt(math.sin(math.radians(repose_deg)) * math.sqrt(1.0 - bed_fraction))
+
+
+def number(row, key):
+    v = row.get(key, "")
+    try:
+        return float(v)
+    except ValueError:
+        return float("nan")
+
+
+def gravity_of(row):
+    """|g| from the gravity_mps2 column ("[0, -1.62, 0]"), or from the run's summary."""
+    text = row.get("gravity_mps2", "")
+    if text.startswith("["):
+        parts = [float(x) for x in text.strip("[]").split(",")]
+        return math.sqrt(sum(p * p for p in parts))
+    return float("nan")
+
+
+def read_rows(sweep_out):
+    path = os.path.join(sweep_out, "sweep.csv")
+    if not os.path.isfile(path):
+        sys.exit(f"critical_speed.py: {path}: no such file (give the --out folder of a pfwheel sweep)")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        r["_g"] = gravity_of(r)
+        r["_fill"] = number(r, "fill.fill_pct")
+        r["_rpm"] = number(r, "wheel_test.rpm")
+        if r.get("status") == "completed" and not all(math.isfinite(r[k]) for k in ("_g", "_fill", "_rpm")):
+            # A key the sweep did not vary has no column: the run's own summary has it.
+            with open(os.path.join(sweep_out, "points", r["task"], "summary.json")) as f:
+                s = json.load(f)
+            for k, key in (("_g", "gravity_mps2"), ("_fill", "fill_pct"), ("_rpm", "rpm")):
+                if not math.isfinite(r[k]) and isinstance(s.get(key), (int, float)):
+                    r[k] = float(s[key])
+        r["_R"] = number(r, "charge_reference_radius_m")
+        if not math.isfinite(r["_R"]):
+            r["_R"] = R_DEFAULT_M
+        w = r["_rpm"] * math.pi / 30.0
+        r["_fr"] = w * w * r["_R"] / r["_g"] if r["_g"] > 0 else float("nan")
+    return rows
+
+
+def first_crossing(points, level):
+    """points: sorted [(fr, value)]; the first upward crossing of level, linear
+    in fr, and its bracket; or ('below'|'above'|None, None)."""
+    pts = [(x, y) for x, y in points if math.isfinite(y)]
+    if len(pts) < 2:
+        return None, None
+    if pts[0][1] >= level:
+        return "below", None
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        if y0 < level <= y1:
+            return x0 + (level - y0) * (x1 - x0) / (y1 - y0), (x0, x1)
+    return "above", None
+
+
+def charge_estimates(rows, args):
+    groups = {}
+    for r in rows:
+        if r.get("status") != "completed" or not math.isfinite(number(r, "charge_fraction_corotating")):
+            continue
+        groups.setdefault((r["_fill"], r["_g"]), []).append(r)
+    out = []
+    for (fill, g), rs in sorted(groups.items()):
+        r_m = rs[0]["_R"]
+        by_repeat = {}
+        for r in rs:
+            by_repeat.setdefault(r.get("repeat", "1"), []).append((r["_fr"], number(r, "charge_fraction_corotating")))
+        crossings, brackets, where = [], [], None
+        for pts in by_repeat.values():
+            x, bracket = first_crossing(sorted(pts), CROSSING)
+            if isinstance(x, float):
+                crossings.append(x)
+                brackets.append(bracket)
+            else:
+                where = x
+        entry = {"fill_pct": fill, "gravity_mps2": g, "reference_radius_m": r_m,
+                 "froude_grid": sorted({round(r["_fr"], 6) for r in rs}),
+                 "davis_rpm": davis_rpm(g, r_m),
+                 "watanabe_rpm": watanabe_rpm(g, r_m, args.repose_deg, fill / 100.0 * args.bed_fraction_at_full),
+                 "unsteady_points": sum(1 for r in rs if number(r, "charge_steady") == 0.0),
+                 "criterion": f"charge_fraction_corotating = {CROSSING}, first crossing, linear in Fr"}
+        if crossings and len(crossings) == len(by_repeat):
+            fr_c = sum(crossings) / len(crossings)
+            half_bracket = max((b[1] - b[0]) / 2.0 for b in brackets)
+            spread = (math.sqrt(sum((c - fr_c) ** 2 for c in crossings) / (len(crossings) - 1))
+                      if len(crossings) > 1 else 0.0)
+            u_fr = math.hypot(half_bracket, spread)
+            n_c = davis_rpm(g, r_m) * math.sqrt(fr_c)
+            entry.update({"froude_critical": fr_c, "froude_critical_uncertainty": u_fr,
+                          "critical_rpm": n_c,
+                          # N = N_D sqrt(Fr): dN / N = dFr / (2 Fr)
+                          "critical_rpm_uncertainty": n_c * u_fr / (2.0 * fr_c),
+                          "repeats": len(crossings), "status": "estimated"})
+        else:
+            entry.update({"status": f"no estimate: the charge crosses {CROSSING} "
+                                    + ("below the grid's lowest Fr" if where == "below" else
+                                       "above the grid's highest Fr" if where == "above" else
+                                       "in some repeats only" if crossings else "nowhere (too few points)")})
+        out.append(entry)
+    return out
+
+
+def smooth_step(fr, z_lo, z_hi, fr_c, width):
+    import numpy as np
+    return z_hi + (z_lo - z_hi) / (1.0 + np.exp(-(fr - fr_c) / width))
+
+
+def drop_estimates(rows):
+    """The smooth step of zeta in Fr per (fill, gravity), where the sweep has drop tests."""
+    import numpy as np
+    from scipy.optimize import curve_fit
+    groups = {}
+    for r in rows:
+        if r.get("status") == "completed" and math.isfinite(number(r, "zeta")) and not math.isfinite(
+                number(r, "charge_fraction_corotating")):
+            groups.setdefault((r["_fill"], r["_g"]), []).append((r["_fr"], number(r, "zeta")))
+    out = []
+    for (fill, g), pts in sorted(groups.items()):
+        pts.sort()
+        fr = np.array([p[0] for p in pts])
+        z = np.array([p[1] for p in pts])
+        entry = {"fill_pct": fill, "gravity_mps2": g, "points": len(pts)}
+        if len(pts) < 5:  # four parameters: a fit needs at least one spare point
+            entry["status"] = "no estimate: fewer than 5 drop tests"
+        else:
+            try:
+                p, cov = curve_fit(smooth_step, fr, z, p0=[z.min(), z.max(), float(np.median(fr)), 0.1 * np.ptp(fr)],
+                                   maxfev=20000)
+                se = math.sqrt(cov[2, 2]) if np.isfinite(cov[2, 2]) else float("nan")
+                inside = fr.min() <= p[2] <= fr.max()
+                entry.update({"froude_critical": float(p[2]), "froude_critical_se": se,
+                              "zeta_below": float(p[1]), "zeta_above": float(p[0]), "width": float(p[3]),
+                              "status": "estimated" if inside else "outside the grid: not an estimate"})
+            except RuntimeError as e:
+                entry["status"] = f"no estimate: the fit failed ({e})"
+        out.append(entry)
+    return out
+
+
+def plot(rows, charge, args, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    gravities = sorted({e["gravity_mps2"] for e in charge})
+    colours = dict(zip(gravities, ["tab:grey", "tab:red", "tab:blue", "tab:green", "tab:purple"]))
+    names = {1.62: "Moon", 3.71: "Mars", 9.81: "Earth"}
+
+    fig, (ax_n, ax_fr) = plt.subplots(1, 2, figsize=(13, 5.5))
+    for g in gravities:
+        es = [e for e in charge if e["gravity_mps2"] == g]
+        label = f"{names.get(round(g, 2), '')} g = {g:g} m/s²"
+        ok = [e for e in es if e["status"] == "estimated"]
+        c = colours[g]
+        if ok:
+            ax_n.errorbar([e["fill_pct"] for e in ok], [e["critical_rpm"] for e in ok],
+                          yerr=[e["critical_rpm_uncertainty"] for e in ok], fmt="o-", color=c, capsize=3,
+                          label=f"{label}: simulated (charge co-rotating)")
+            ax_fr.errorbar([e["fill_pct"] for e in ok], [e["froude_critical"] for e in ok],
+                           yerr=[e["froude_critical_uncertainty"] for e in ok], fmt="o-", color=c, capsize=3,
+                           label=label)
+        fills = sorted(e["fill_pct"] for e in es)
+        ax_n.plot(fills, [es[0]["davis_rpm"]] * len(fills), "--", color=c, lw=1, label=f"{label}: Davis")
+        ax_n.plot(fills, [e["watanabe_rpm"] for e in sorted(es, key=lambda e: e["fill_pct"])], ":", color=c, lw=1.5,
+                  label=f"{label}: Watanabe (θc {args.repose_deg:g}°)")
+        for e in es:
+            if e["status"] != "estimated":
+                ax_fr.annotate("no crossing\nin the grid", (e["fill_pct"], 0.05), color=c, fontsize=7, ha="center")
+    ax_n.set_xlabel("fill (% of the 100 % fill)")
+    ax_n.set_ylabel("critical speed (rpm)")
+    ax_n.set_title("Critical speed against fill and gravity")
+    ax_n.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0, -0.13), ncol=2)
+    ax_fr.axhline(1.0, color="k", lw=1, ls="--", label="Davis (Fr = 1)")
+    ax_fr.set_xlabel("fill (% of the 100 % fill)")
+    ax_fr.set_ylabel("critical Froude number ω²R/g")
+    ax_fr.set_ylim(bottom=0)
+    ax_fr.set_title("The same as Froude number: one curve if Davis' scaling holds")
+    ax_fr.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0, -0.13), ncol=2)
+    fig.text(0.5, 0.005, "Error bars: half the bracketing Froude interval of the grid (and the repeats' spread). "
+             "Davis, Watanabe: no particles; Watanabe with an ASSUMED angle of repose and bed fraction.",
+             ha="center", fontsize=8)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(os.path.join(out_dir, "critical_map.png"), dpi=120)
+    plt.close(fig)
+
+    measures = [("charge_fraction_corotating", "fraction co-rotating (within 5 %)"),
+                ("charge_fraction_near_wall", "fraction within 2 d of the carcass throughout"),
+                ("charge_granular_temperature_frac", "granular temperature / ωR"),
+                ("charge_com_offset_mm", "centre-of-mass offset from the axle (mm)")]
+    fills = sorted({r["_fill"] for r in rows if math.isfinite(number(r, "charge_fraction_corotating"))})
+    fig, axes = plt.subplots(2, 2, figsize=(13, 9))
+    markers = ["o", "s", "^", "v", "D", "P"]
+    for ax, (key, label) in zip(axes.flat, measures):
+        for g in gravities:
+            for fi, fill in enumerate(fills):
+                pts = sorted((r["_fr"], number(r, key)) for r in rows
+                             if r["_g"] == g and r["_fill"] == fill and r.get("status") == "completed")
+                pts = [p for p in pts if math.isfinite(p[1])]
+                if pts:
+                    ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=markers[fi % len(markers)],
+                            color=colours[g], lw=1, ms=4,
+                            label=f"g {g:g}, fill {fill:g} %" if key == measures[0][0] else None)
+        ax.axvline(1.0, color="k", lw=0.8, ls="--")
+        ax.set_xlabel("Froude number ω²R/g")
+        ax.set_ylabel(label)
+        if key == measures[0][0]:
+            ax.axhline(CROSSING, color="k", lw=0.8, ls=":")
+    fig.legend(loc="lower center", ncol=min(6, len(gravities) * len(fills)), fontsize=8)
+    fig.suptitle("Charge measures against Froude number (colour: gravity, marker: fill; dashed: Davis, Fr = 1)")
+    fig.tight_layout(rect=(0, 0.07, 1, 0.97))
+    fig.savefig(os.path.join(out_dir, "charge_vs_froude.png"), dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep_out", help="the --out folder of a pfwheel sweep (holds sweep.csv)")
+    ap.add_argument("--out", help="folder for critical_speed.json and the PNGs (default: SWEEP_OUT)")
+    ap.add_argument("--repose-deg", type=float, default=30.0,
+                    help="dynamic angle of repose for Watanabe's speed, degrees (default 30, ASSUMED)")
+    ap.add_argument("--bed-fraction-at-full", type=float, default=0.85,
+                    help="the bed's fraction of the vessel at 100 %% fill, for Watanabe's J (default 0.85, ASSUMED)")
+    ap.add_argument("--no-plots", action="store_true", help="write critical_speed.json only")
+    args = ap.parse_args(argv)
+    out_dir = args.out or args.sweep_out
+    os.makedirs(out_dir, exist_ok=True)
+    rows = read_rows(args.sweep_out)
+    charge = charge_estimates(rows, args)
+    drop = drop_estimates(rows)
+    result = {"sweep": os.path.abspath(args.sweep_out), "repose_deg": args.repose_deg,
+              "bed_fraction_at_full": args.bed_fraction_at_full,
+              "reported": "charge (fraction co-rotating); the drop estimator is a cross-check",
+              "charge": charge, "drop": drop}
+    tmp = os.path.join(out_dir, ".critical_speed.json.partial")
+    with open(tmp, "w") as f:
+        json.dump(result, f, indent=1)
+    os.replace(tmp, os.path.join(out_dir, "critical_speed.json"))
+    for e in charge:
+        what = (f"{e['critical_rpm']:.3g} ± {e['critical_rpm_uncertainty']:.2g} rpm (Fr {e['froude_critical']:.3g} "
+                f"± {e['froude_critical_uncertainty']:.2g})" if e["status"] == "estimated" else e["status"])
+        print(f"fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g} m/s²: {what}; Davis {e['davis_rpm']:.3g} rpm, "
+              f"Watanabe {e['watanabe_rpm']:.3g} rpm" + (f"; {e['unsteady_points']} unsteady point(s)"
+                                                          if e["unsteady_points"] else ""))
+    for e in drop:
+        print(f"drop tests, fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g}: " +
+              (f"Fr_c {e['froude_critical']:.3g} ± {e['froude_critical_se']:.2g}" if e["status"] == "estimated"
+               else e["status"]))
+    if not args.no_plots and charge:
+        plot(rows, charge, args, out_dir)
+    print(f"wrote {os.path.join(out_dir, 'critical_speed.json')}" +
+          ("" if args.no_plots or not charge else ", critical_map.png, charge_vs_froude.png"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
