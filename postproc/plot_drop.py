@@ -10,7 +10,8 @@ arm times the thesis's gain 1.2626, 1 / rig.accelerometer_fraction: the
 channel of record.csv, which the identification reads), the raw arm and hub-centre accelerations, the pad's
 force, the wheel speed, the carcass radius at the probe angles, and the
 whole system's energy balance (its drift from zero is the integration and
-coupling error). Right column: the record and the pad force around the
+coupling error: the balance already subtracts the Mindlin springs' stiffness
+work, summary.json energy_balance.stiffness_work_j, docs/wheel.md). Right column: the record and the pad force around the
 impact, and the key.
 
 Three vertical lines in every panel:
@@ -165,7 +166,9 @@ def main():
         t = s["time_s"][:]
         rec, arm, hub = s["accel_record_mps2"][:], s["accel_arm_mps2"][:], s["accel_centre_mps2"][:]
         pad = s["pad_force_n"][:]
-        angles = json.loads(str(f.attrs.get("radius_probe_angles_deg", "[]")))
+        raw = f.attrs.get("radius_probe_angles_deg", [])
+        # A float64 array; files written before 2026-12-19 hold it as JSON text.
+        angles = json.loads(raw) if isinstance(raw, (str, bytes)) else [float(a) for a in np.atleast_1d(raw)]
         radius = s["carcass_radius_m"][:]
         speed = s["wheel_speed_rpm"][:]
         tw, balance = w["time_s"][:], w["balance_j"][:]
@@ -187,7 +190,7 @@ def main():
         ax_rad.plot(t, radius[:, k], color=PROBE_COLOURS[k % len(PROBE_COLOURS)], linewidth=1.0)
     ax_rad.set_ylabel("carcass radius [m]")
     ax_bal.plot(tw, balance, color="tab:green", linewidth=1.0)
-    ax_bal.set_ylabel("energy balance [J]\n(0: no integration error)")
+    ax_bal.set_ylabel("energy balance [J]\n(0: no integration error;\nstiffness work subtracted)")
     ax_bal.set_xlabel("time since the start of the run [s]")
     for ax in left:
         mark_events(ax, ev)

@@ -4,6 +4,7 @@
 // string attributes, fixed-size datasets. Private to src/io.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -98,17 +99,66 @@ inline void attr_scalar(hid_t obj, const char* name, hid_t type, T value) {
 inline void attr_double(hid_t obj, const char* name, double v) { attr_scalar(obj, name, H5T_NATIVE_DOUBLE, v); }
 inline void attr_int64(hid_t obj, const char* name, std::int64_t v) { attr_scalar(obj, name, H5T_NATIVE_INT64, v); }
 
-// A fixed-size dataset written in one go: n rows of `cols` values (cols 0: 1-D).
+// Gzip level of the run's snapshots and sweep tables (with the shuffle filter,
+// which groups the bytes of each significance together first): level 4 is
+// the usual knee of size against time (docs/output_format.md has both measured).
+inline constexpr unsigned kDeflateLevel = 4;
+
+// A dataset creation list, chunked by `chunk_rows` rows of `cols` values
+// (cols 0: 1-D), shuffled and deflated.
+inline Handle compressed_layout(int rank, hsize_t chunk_rows, hsize_t cols) {
+  Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create property list"), H5Pclose);
+  const hsize_t chunk[2] = {chunk_rows, cols};
+  check(H5Pset_chunk(dcpl.get(), rank, chunk), "set chunk");
+  check(H5Pset_shuffle(dcpl.get()), "set shuffle");
+  check(H5Pset_deflate(dcpl.get(), kDeflateLevel), "set deflate");
+  return dcpl;
+}
+
+// A fixed-size dataset written in one go: n rows of `cols` values (cols 0:
+// 1-D); compressed: chunked, shuffled and deflated (chunks of up to 64 Ki rows).
 inline void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
-                   hsize_t n, hsize_t cols) {
+                          hsize_t n, hsize_t cols, bool compressed = false) {
   const hsize_t dims[2] = {n, cols};
-  Handle space(check(H5Screate_simple(cols ? 2 : 1, dims, nullptr), "create space"), H5Sclose);
-  Handle d(check(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const int rank = cols ? 2 : 1;
+  Handle space(check(H5Screate_simple(rank, dims, nullptr), "create space"), H5Sclose);
+  Handle dcpl = compressed && n > 0 ? compressed_layout(rank, std::min<hsize_t>(n, 65536), cols)
+                                    : Handle(check(H5Pcreate(H5P_DATASET_CREATE), "create property list"), H5Pclose);
+  Handle d(check(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                  "create dataset " + name),
            H5Dclose);
   if (n > 0) check(H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
 }
 
+inline void attr_doubles(hid_t obj, const char* name, const std::vector<double>& values) {
+  delete_attr_if_any(obj, name);
+  const hsize_t n = values.size();
+  Handle space(check(H5Screate_simple(1, &n, nullptr), "create space"), H5Sclose);
+  Handle a(check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 std::string("create attribute ") + name),
+           H5Aclose);
+  if (n > 0) check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, values.data()), std::string("write attribute ") + name);
+}
+
+// The unit of a dataset from its name's suffix (the names carry their units,
+// the `units` attribute says them for tools that read attributes); counts,
+// codes and ids are "1". A name with no known suffix is a programming error:
+// every dataset pfwheel writes has a unit.
+inline std::string units_of(const std::string& name) {
+  static const std::pair<const char*, const char*> kSuffixes[] = {
+      {"_mps2", "m/s^2"}, {"_radps", "rad/s"}, {"_mps", "m/s"}, {"_rpm", "rpm"}, {"_rad", "rad"}, {"_deg", "degree"},
+      {"_nm", "N m"},     {"_n", "N"},         {"_j", "J"},     {"_kg", "kg"},   {"_hz", "Hz"},   {"_m", "m"},
+      {"_s", "s"},        {"_frac", "1"},      {"_pct", "%"}};
+  for (const auto& [suffix, unit] : kSuffixes) {
+    const std::string sfx = suffix;
+    if (name.size() > sfx.size() && name.compare(name.size() - sfx.size(), sfx.size(), sfx) == 0) return unit;
+  }
+  static const char* kCounts[] = {"step", "id", "particle_contacts", "wall_contacts", "phase", "escaped"};
+  for (const char* c : kCounts)
+    if (name == c) return "1";
+  if (name.rfind("polyvertex_", 0) == 0) return "1";
+  throw std::logic_error("HDF5 dataset " + name + " has no unit: give its name a unit suffix (h5_util.hpp)");
+}
 
 // A 1-D dataset of variable-length UTF-8 strings.
 inline void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
@@ -118,6 +168,12 @@ inline void write_strings(hid_t parent, const std::string& name, const std::vect
   std::vector<const char*> p;
   for (const auto& v : values) p.push_back(v.c_str());
   write_dataset(parent, name, type.get(), type.get(), p.data(), values.size(), 0);
+}
+
+// The `units` attribute of the dataset parent/name, from its name.
+inline void set_units(hid_t parent, const std::string& name) {
+  Handle d(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  attr_string(d.get(), "units", units_of(name));
 }
 
 }  // namespace pfw::io::h5

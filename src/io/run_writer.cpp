@@ -42,6 +42,7 @@ constexpr EnergyField kEnergyFields[] = {
     {"work_by_stiffness_change_j", &EnergyLedger::work_by_stiffness_change_j},
 };
 // A field added to EnergyLedger must get a row above (and in docs/output_format.md).
+static_assert(std::is_same_v<hid_t, std::int64_t>, "RunWriter::write_meshes takes an hid_t as std::int64_t");
 static_assert(sizeof(EnergyLedger) == std::size(kEnergyFields) * sizeof(double),
               "EnergyLedger changed: update kEnergyFields");
 
@@ -89,14 +90,21 @@ public:
     const int rank = cols ? 2 : 1;
     const hsize_t dims[2] = {0, cols};
     const hsize_t maxdims[2] = {H5S_UNLIMITED, cols};
-    const hsize_t chunk[2] = {kSeriesChunkRows, cols};
     Handle space(check(H5Screate_simple(rank, dims, maxdims), "create space"), H5Sclose);
+    // Not compressed: a resumed run shrinks these to its checkpoint, which
+    // rewrites the last chunk; a deflated chunk that a kill -9 left half
+    // overwritten past the last flush no longer inflates (HDF5 1.10), a raw
+    // one does. The snapshots, written once, are compressed.
     Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "create property list"), H5Pclose);
+    const hsize_t chunk[2] = {kSeriesChunkRows, cols};
     check(H5Pset_chunk(dcpl.get(), rank, chunk), "set chunk");
     d_ = Handle(check(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                       "create dataset " + name),
                 H5Dclose);
+    attr_string(d_.get(), "units", units_of(name));
   }
+  hid_t id() const { return d_.get(); }
+  bool integer() const { return H5Tget_class(type_) == H5T_INTEGER; }
   void append(const void* row, hsize_t row_index) {
     const int rank = cols_ ? 2 : 1;
     const hsize_t dims[2] = {row_index + 1, cols_};
@@ -154,7 +162,9 @@ std::string fmt17(double v) {
   return buf;
 }
 
-std::string xdmf_text(const std::vector<SnapshotInfo>& snaps, const std::string& h5name) {
+template <class Layout>
+std::string xdmf_text(const std::vector<SnapshotInfo>& snaps, const std::vector<Layout>& meshes,
+                      const std::string& h5name) {
   std::ostringstream x;
   const auto item = [&](const std::string& path, std::int64_t n, int cols, const char* number_type) {
     x << "          <DataItem Dimensions=\"" << n;
@@ -190,7 +200,31 @@ std::string xdmf_text(const std::vector<SnapshotInfo>& snaps, const std::string&
     }
     x << "      </Grid>\n";
   }
-  x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  x << "    </Grid>\n";
+  // Each mesh its own temporal collection beside the particles' (ParaView
+  // reads them as named blocks: particles, rim, carcass, carcass_links).
+  for (const auto& mesh : meshes) {
+    x << "    <Grid Name=\"" << xml_escape(mesh.name) << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& s : snaps) {
+      const std::string mg = "/snapshots/" + s.group + "/meshes/" + mesh.name;
+      x << "      <Grid Name=\"" << xml_escape(mesh.name) << "_" << s.group << "\" GridType=\"Uniform\">\n"
+        << "        <Time Value=\"" << fmt17(s.time_s) << "\"/>\n"
+        << "        <Topology TopologyType=\"" << (mesh.nodes_per_cell == 3 ? "Triangle" : "Polyline")
+        << "\" NumberOfElements=\"" << mesh.cells << "\" NodesPerElement=\"" << mesh.nodes_per_cell << "\">\n";
+      item("/meshes/" + mesh.name + "/cells", mesh.cells, static_cast<int>(mesh.nodes_per_cell), "Int");
+      x << "        </Topology>\n        <Geometry GeometryType=\"XYZ\">\n";
+      item(mg + "/position_m", mesh.vertices, 3, "Float");
+      x << "        </Geometry>\n";
+      for (const std::string& v : mesh.cell_values) {
+        x << "        <Attribute Name=\"" << xml_escape(v) << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+        item(mg + "/" + v, mesh.cells, 0, "Float");
+        x << "        </Attribute>\n";
+      }
+      x << "      </Grid>\n";
+    }
+    x << "    </Grid>\n";
+  }
+  x << "  </Domain>\n</Xdmf>\n";
   return x.str();
 }
 
@@ -216,6 +250,13 @@ struct RunWriter::Impl {
     hsize_t rows = 0;
   };
   std::vector<Table> tables;
+  // The meshes of the run's snapshots (the same at every snapshot), for the XDMF.
+  struct MeshLayout {
+    std::string name;
+    std::int64_t vertices = 0, cells = 0, nodes_per_cell = 0;
+    std::vector<std::string> cell_values;
+  };
+  std::vector<MeshLayout> meshes;
   bool existing = false;                 // resumed: the file and its datasets exist
   std::vector<hsize_t> resumed_table_rows;  // per table, from the checkpoint
 
@@ -268,6 +309,31 @@ void writer_fields(Archive& ar, Impl& m) {
   ar.field("snapshot_steps", steps);
   ar.field("snapshot_times_s", times);
   ar.field("snapshot_particles", counts);
+  std::vector<std::string> mesh_names, mesh_values;
+  std::vector<std::int64_t> mesh_sizes;  // vertices, cells, nodes per cell of each
+  for (const auto& x : m.meshes) {
+    mesh_names.push_back(x.name);
+    std::string v;
+    for (const auto& c : x.cell_values) v += (v.empty() ? "" : ",") + c;
+    mesh_values.push_back(v);
+    mesh_sizes.insert(mesh_sizes.end(), {x.vertices, x.cells, x.nodes_per_cell});
+  }
+  ar.field("mesh_names", mesh_names);
+  ar.field("mesh_cell_values", mesh_values);
+  ar.field("mesh_sizes", mesh_sizes);
+  if (mesh_sizes.size() != 3 * mesh_names.size() || mesh_values.size() != mesh_names.size())
+    throw state::MismatchError("the writer's mesh lists differ in length");
+  if constexpr (std::is_same_v<Archive, state::Reader>) {
+    m.meshes.clear();
+    for (std::size_t k = 0; k < mesh_names.size(); ++k) {
+      typename std::decay_t<decltype(m.meshes)>::value_type x;
+      x.name = mesh_names[k];
+      x.vertices = mesh_sizes[3 * k], x.cells = mesh_sizes[3 * k + 1], x.nodes_per_cell = mesh_sizes[3 * k + 2];
+      std::stringstream ss(mesh_values[k]);
+      for (std::string c; std::getline(ss, c, ',');) x.cell_values.push_back(c);
+      m.meshes.push_back(std::move(x));
+    }
+  }
   if (steps.size() != times.size() || steps.size() != counts.size())
     throw state::MismatchError("the writer's snapshot lists differ in length");
   if constexpr (std::is_same_v<Archive, state::Reader>) {
@@ -392,7 +458,9 @@ int RunWriter::add_table(const std::string& group_name, const std::vector<Column
   Handle g = group(m.file.get(), group_name, m.existing);
   Impl::Table t;
   for (const Column& c : columns) {
-    t.columns.emplace_back(g.get(), c.name, H5T_NATIVE_DOUBLE, static_cast<hsize_t>(c.width), m.existing);
+    t.columns.emplace_back(g.get(), c.name, c.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE,
+                           static_cast<hsize_t>(c.width), m.existing);
+    if (!c.codes.empty() && !m.existing) attr_string(t.columns.back().id(), "codes", c.codes);
     t.widths.push_back(static_cast<hsize_t>(c.width));
   }
   if (m.existing) {
@@ -417,19 +485,67 @@ void RunWriter::append_row(int table, const std::vector<double>& values) {
                                 std::to_string(need));
   std::size_t at = 0;
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    t.columns[c].append(values.data() + at, t.rows);
-    at += t.widths[c] ? t.widths[c] : 1;
+    const std::size_t w = t.widths[c] ? t.widths[c] : 1;
+    if (t.columns[c].integer()) {  // counts and codes: whole numbers by construction
+      std::vector<std::int64_t> v(values.begin() + static_cast<std::ptrdiff_t>(at),
+                                  values.begin() + static_cast<std::ptrdiff_t>(at + w));
+      t.columns[c].append(v.data(), t.rows);
+    } else {
+      t.columns[c].append(values.data() + at, t.rows);
+    }
+    at += w;
   }
   ++t.rows;
 }
 
 void RunWriter::set_attribute(const std::string& name, double value) { attr_double(impl_->file.get(), name.c_str(), value); }
+void RunWriter::set_attribute(const std::string& name, const std::vector<double>& values) {
+  attr_doubles(impl_->file.get(), name.c_str(), values);
+}
 void RunWriter::set_attribute(const std::string& name, const std::string& value) {
   attr_string(impl_->file.get(), name.c_str(), value);
 }
 void RunWriter::flush() { check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "flush"); }
 
-void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles& p) {
+void RunWriter::write_meshes(std::int64_t snapshot_group, const std::vector<MeshFrame>& meshes) {
+  Impl& m = *impl_;
+  std::vector<Impl::MeshLayout> layout;
+  Handle all_cells = group(m.file.get(), "meshes", /*existing=*/true);
+  Handle sg = group(snapshot_group, "meshes");
+  for (const MeshFrame& f : meshes) {
+    Impl::MeshLayout l;
+    l.name = f.name;
+    l.vertices = static_cast<std::int64_t>(f.vertices_m.size() / 3);
+    l.nodes_per_cell = f.nodes_per_cell;
+    l.cells = static_cast<std::int64_t>(f.cells.size()) / f.nodes_per_cell;
+    Handle cg = group(all_cells.get(), f.name, /*existing=*/true);
+    if (H5Lexists(cg.get(), "cells", H5P_DEFAULT) <= 0) {  // once per run (a resumed run has them)
+      write_dataset(cg.get(), "cells", H5T_STD_I64LE, H5T_NATIVE_INT64, f.cells.data(), static_cast<hsize_t>(l.cells),
+                    static_cast<hsize_t>(f.nodes_per_cell), true);
+      attr_string(cg.get(), "topology", f.nodes_per_cell == 3 ? "Triangle" : "Polyline");
+      Handle d(check(H5Dopen2(cg.get(), "cells", H5P_DEFAULT), "open dataset cells"), H5Dclose);
+      attr_string(d.get(), "units", "1");
+    }
+    Handle mg = group(sg.get(), f.name);
+    write_dataset(mg.get(), "position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.vertices_m.data(),
+                  static_cast<hsize_t>(l.vertices), 3, true);
+    set_units(mg.get(), "position_m");
+    for (const auto& [name, values] : f.cell_values) {
+      if (static_cast<std::int64_t>(values.size()) != l.cells)
+        throw std::invalid_argument("RunWriter: mesh " + f.name + " value " + name + " has " +
+                                    std::to_string(values.size()) + " values for " + std::to_string(l.cells) + " cells");
+      write_dataset(mg.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), static_cast<hsize_t>(l.cells), 0,
+                    true);
+      set_units(mg.get(), name);
+      l.cell_values.push_back(name);
+    }
+    layout.push_back(std::move(l));
+  }
+  m.meshes = std::move(layout);
+}
+
+void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles& p,
+                               const std::vector<MeshFrame>& meshes) {
   Impl& m = *impl_;
   if (m.finished) throw std::logic_error("RunWriter::write_snapshot after finish");
   const std::size_t n = p.size();
@@ -450,11 +566,16 @@ void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles
   const std::string name = snapshot_name(m.snapshots.size());
   Handle g = group(m.snapshots_group.get(), name);
   const hsize_t hn = n;
-  write_dataset(g.get(), "id", H5T_STD_I64LE, H5T_NATIVE_INT64, id.data(), hn, 0);
-  write_dataset(g.get(), "position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, pos.data(), hn, 3);
-  write_dataset(g.get(), "velocity_mps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vel.data(), hn, 3);
-  write_dataset(g.get(), "angular_velocity_radps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ang.data(), hn, 3);
-  write_dataset(g.get(), "radius_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, r.data(), hn, 0);
+  const auto put = [&](const char* ds, hid_t file_type, hid_t mem_type, const void* data, hsize_t cols) {
+    write_dataset(g.get(), ds, file_type, mem_type, data, hn, cols, /*compressed=*/true);
+    set_units(g.get(), ds);
+  };
+  put("id", H5T_STD_I64LE, H5T_NATIVE_INT64, id.data(), 0);
+  put("position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, pos.data(), 3);
+  put("velocity_mps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vel.data(), 3);
+  put("angular_velocity_radps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, ang.data(), 3);
+  put("radius_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, r.data(), 0);
+  if (!meshes.empty()) write_meshes(g.get(), meshes);
   attr_int64(g.get(), "step", step);
   attr_double(g.get(), "time_s", time_s);
   // A killed run keeps everything up to here.
@@ -488,8 +609,9 @@ void RunWriter::finish(const RunSummary& s) {
       done[snap.n] = true;
       std::vector<std::int64_t> idx(static_cast<std::size_t>(snap.n));
       std::iota(idx.begin(), idx.end(), std::int64_t{0});
-      write_dataset(xg.get(), "polyvertex_" + std::to_string(snap.n), H5T_STD_I64LE, H5T_NATIVE_INT64, idx.data(),
-                    static_cast<hsize_t>(snap.n), 0);
+      const std::string pv = "polyvertex_" + std::to_string(snap.n);
+      write_dataset(xg.get(), pv, H5T_STD_I64LE, H5T_NATIVE_INT64, idx.data(), static_cast<hsize_t>(snap.n), 0);
+      set_units(xg.get(), pv);
     }
   }
 
@@ -509,7 +631,7 @@ void RunWriter::finish(const RunSummary& s) {
   m.finished = true;
   std::filesystem::rename(m.partial, m.final_h5);
 
-  write_text_atomic(m.out_dir / "run.xdmf", xdmf_text(m.snapshots, "run.h5"));
+  write_text_atomic(m.out_dir / "run.xdmf", xdmf_text(m.snapshots, m.meshes, "run.h5"));
 
   nlohmann::json j;
   j["particles"] = m.info.particles;

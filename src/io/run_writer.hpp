@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -72,17 +73,43 @@ public:
 
   // One row of /series. s.wall_loads must have one entry per RunInfo wall name.
   void append_series(const SeriesSample& s);
-  // /snapshots/<index, 7 digits> with the particles sorted by id; flushes the file.
-  void write_snapshot(std::int64_t step, double time_s, const Particles& p);
+  // A surface or a net beside the particles in a snapshot (the carcass, its
+  // links, the rim): its vertices now, its cells (triangles, nodes_per_cell
+  // 3, or links, 2; the same every snapshot of a run) and per-cell values
+  // (name with its unit's suffix, one value per cell).
+  struct MeshFrame {
+    std::string name;
+    std::vector<double> vertices_m;           // x, y, z of each vertex
+    std::vector<std::int64_t> cells;          // nodes_per_cell vertex indices per cell
+    int nodes_per_cell = 3;
+    std::vector<std::pair<std::string, std::vector<double>>> cell_values;
+  };
+  // /snapshots/<index, 7 digits> with the particles sorted by id, and each
+  // mesh's vertices and cell values under /snapshots/<k>/meshes/<name>/
+  // (its cells once, in /meshes/<name>/cells); flushes the file. A run gives
+  // the same meshes (names, sizes, values) at every snapshot.
+  void write_snapshot(std::int64_t step, double time_s, const Particles& p,
+                      const std::vector<MeshFrame>& meshes = {});
   // An extra table (e.g. /sensors): one extendible dataset per column under
   // `group`, each 1-D (width 0) or rows of `width` values; rows are appended
   // with append_row (all columns' values in order) and flushed with the
   // snapshots. Units belong in the column names. Returns the table's handle.
-  struct Column { std::string name; std::size_t width = 0; };
+  // A table column: its name (with its unit's suffix), its width (0: one
+  // value per row), whether it holds whole numbers (counts, codes: written
+  // as int64) and, for codes, what each means (its `codes` attribute).
+  struct Column {
+    Column(std::string n, std::size_t w = 0, bool is_integer = false, std::string code_meanings = {})
+        : name(std::move(n)), width(w), integer(is_integer), codes(std::move(code_meanings)) {}
+    std::string name;
+    std::size_t width = 0;
+    bool integer = false;
+    std::string codes;
+  };
   int add_table(const std::string& group, const std::vector<Column>& columns);
   void append_row(int table, const std::vector<double>& values);
   // A numeric or text attribute on the root group (run facts known only at the end).
   void set_attribute(const std::string& name, double value);
+  void set_attribute(const std::string& name, const std::vector<double>& values);
   void set_attribute(const std::string& name, const std::string& value);
   // Flushes the file (also done by each snapshot).
   void flush();
@@ -95,6 +122,7 @@ public:
   static void write_summary_json(const std::filesystem::path& path, const nlohmann::json& j);
 
 private:
+  void write_meshes(std::int64_t snapshot_group, const std::vector<MeshFrame>& meshes);  // an HDF5 hid_t
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -52,6 +52,12 @@ nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::System
 
 // The drop test stepped through its sequence; its series are the DEM's and
 // the wheel's, its snapshot also flushes the sensor rows gathered since.
+// Snapshots 8 times as often for this long after the impact, s.
+constexpr double kDenseSnapshotsS = 0.25;
+
+// What each value of the tables' phase column means (wheel::DropPhase).
+constexpr const char* kPhaseCodes = "0 hold, 1 fall, 2 contact, 3 done";
+
 class DropSteps : public SteppedRun {
 public:
   // The run's state: the drop's, the sensor rows already in the file and the
@@ -73,16 +79,15 @@ public:
     window_s_ = rev_s * cfg.drop.charge_revolutions;
     end_s_ = spin_ ? cfg.drop.spin_max_s + window_s_ + sample_every_s_ : drop.max_time_s();
     const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
+    const io::RunWriter::Column phase{"phase", 0, true, kPhaseCodes};
     sensors_ = w.add_table("sensors", {{"time_s"}, {"accel_arm_mps2"}, {"accel_record_mps2"}, {"accel_centre_mps2"},
                                        {"wheel_angle_rad"}, {"wheel_speed_rpm"}, {"pad_force_n"},
-                                       {"carcass_radius_m", n_probe}, {"phase"}});
+                                       {"carcass_radius_m", n_probe}, phase});
     wheel_ = w.add_table("wheel", {{"time_s"}, {"kinetic_j"}, {"potential_j"}, {"elastic_j"}, {"dissipated_j"},
                                    {"motor_work_j"}, {"balance_j"}, {"hub_centre_m", 3}, {"hub_speed_rpm"},
-                                   {"arm_angle_rad"}, {"pad_force_n"}, {"escaped"}, {"phase"}});
-    std::string probes;
-    for (double a : cfg.drop.radius_probe_angles_deg) probes += (probes.empty() ? "" : ", ") + format_number(a);
-    w.set_attribute("radius_probe_angles_deg", "[" + probes + "]");
-    w.set_attribute("phase_codes", "0 hold, 1 fall, 2 contact, 3 done");
+                                   {"arm_angle_rad"}, {"pad_force_n"}, {"escaped", 0, true}, phase});
+    w.set_attribute("radius_probe_angles_deg", cfg.drop.radius_probe_angles_deg);
+    w.set_attribute("phase_codes", kPhaseCodes);
     if (resumed) {
       sensor_rows_ = resumed->first;
       e0_ = resumed->second;
@@ -112,6 +117,10 @@ public:
     return charge_.started() && charge_.window_s() >= window_s_ - 1e-9;
   }
   std::string ended_status() const override { return drop_.escaped() > 0 ? "escaped" : ""; }
+  // The first 0.25 s after the impact, where the carcass deforms most.
+  bool dense_snapshots() const override {
+    return drop_.phase() == wheel::DropPhase::contact && drop_.time_s() < drop_.impact_time_s() + kDenseSnapshotsS;
+  }
   std::int64_t steps_done() const override { return drop_.sim().steps_done(); }
   double time_s() const override { return drop_.sim().time_s(); }
   double end_time_s() const override { return end_s_; }
@@ -129,10 +138,37 @@ public:
     for (; sensor_rows_ < drop_.samples().size(); ++sensor_rows_)
       w.append_row(sensors_, sensor_row(drop_.samples()[sensor_rows_]));
     const Simulation& sim = drop_.sim();
-    w.write_snapshot(sim.steps_done(), sim.time_s(), sim.particles());  // flushes the file
+    // The rim and carcass surfaces, and the chainmail's links with their tensions.
+    std::vector<io::RunWriter::MeshFrame> meshes = mesh_wall_frames(sim);
+    const wheel::CarcassMesh& mesh = drop_.model().mesh;
+    const std::vector<double>& tension = drop_.carcass().link_tensions();
+    if (tension.size() == mesh.links.size()) {
+      io::RunWriter::MeshFrame links;
+      links.name = "carcass_links";
+      for (const k::Vec3& x : drop_.carcass().positions()) links.vertices_m.insert(links.vertices_m.end(), {x.x, x.y, x.z});
+      for (const auto& l : mesh.links) links.cells.insert(links.cells.end(), {l[0], l[1]});
+      links.nodes_per_cell = 2;
+      links.cell_values.push_back({"tension_n", tension});
+      meshes.push_back(std::move(links));
+    }
+    if (!spin_) meshes.push_back(pad_frame());
+    w.write_snapshot(sim.steps_done(), sim.time_s(), sim.particles(), meshes);  // flushes the file
   }
 
 private:
+  // The pad as a 1.2 m x 0.6 m square (the simulation's pad is a plane)
+  // under the hub: at its height once placed, before the release where the
+  // release would place it (drop_height_m below the carcass's lowest point).
+  io::RunWriter::MeshFrame pad_frame() const {
+    const double y = drop_.pad_present() ? drop_.pad_height_m() : drop_.pad_height_if_released_m();
+    const k::Vec3 c = drop_.rig().hub().centre_m;
+    io::RunWriter::MeshFrame f;
+    f.name = "pad";
+    for (const auto& [dx, dz] : {std::pair{-0.6, -0.3}, {0.6, -0.3}, {0.6, 0.3}, {-0.6, 0.3}})
+      f.vertices_m.insert(f.vertices_m.end(), {c.x + dx, y, c.z + dz});
+    f.cells = {0, 2, 1, 0, 3, 2};  // normals up (+y)
+    return f;
+  }
   // A sample every sample_every_s_ from the first (taken at the first step
   // of the ready hold): the times follow from the state, so a resumed run
   // samples where the whole one did.

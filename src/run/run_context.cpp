@@ -72,6 +72,20 @@ io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads,
   return info;
 }
 
+std::vector<io::RunWriter::MeshFrame> mesh_wall_frames(const Simulation& sim) {
+  std::vector<io::RunWriter::MeshFrame> out;
+  for (const Wall& w : sim.walls()) {
+    if (w.kind != WallKind::mesh) continue;
+    io::RunWriter::MeshFrame f;
+    f.name = w.name;
+    for (const k::Vec3& v : w.vertices_m) f.vertices_m.insert(f.vertices_m.end(), {v.x, v.y, v.z});
+    for (const auto& t : w.triangles) f.cells.insert(f.cells.end(), {t[0], t[1], t[2]});
+    f.nodes_per_cell = 3;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
 std::filesystem::path output_dir(const std::string& config_file, const std::string& out_dir) {
   return out_dir.empty() ? std::filesystem::path("out") / std::filesystem::path(config_file).stem()
                          : std::filesystem::path(out_dir);

@@ -48,6 +48,10 @@ private:
 // step, particles, walls, command line.
 io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line);
 
+// The simulation's mesh walls as they stand (a rim, an STL vessel, a
+// carcass), for the snapshots: ParaView shows them beside the spheres.
+std::vector<io::RunWriter::MeshFrame> mesh_wall_frames(const Simulation& sim);
+
 // --out, or out/<config name> when none is given.
 std::filesystem::path output_dir(const std::string& config_file, const std::string& out_dir);
 

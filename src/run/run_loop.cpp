@@ -1,5 +1,7 @@
 #include "run/run_loop.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -109,7 +111,8 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
         loop.last_series = s;
       }
       // The last snapshot is written once, after the loop.
-      if (snapshot_every > 0 && s % snapshot_every == 0 && !run.finished()) {
+      const std::int64_t every = run.dense_snapshots() ? std::max<std::int64_t>(1, snapshot_every / 8) : snapshot_every;
+      if (snapshot_every > 0 && s % every == 0 && !run.finished()) {
         run.write_snapshot(writer);
         loop.last_snapshot = s;
       }

@@ -28,6 +28,10 @@ public:
   // The instability guard: non-empty when the state has broken down (what,
   // where and the likely cause); checked after every step.
   virtual std::string instability() const { return {}; }
+  // True while the run wants snapshots 8 times as often (a drop test's
+  // impact, so that the carcass is seen deform); a function of the state, so
+  // a resumed run writes the same snapshots.
+  virtual bool dense_snapshots() const { return false; }
   virtual std::int64_t steps_done() const = 0;
   virtual double time_s() const = 0;
   virtual double end_time_s() const = 0;  // at most; for progress and ETA

@@ -38,7 +38,9 @@ public:
   double time_s() const override { return sim_.time_s(); }
   double end_time_s() const override { return static_cast<double>(total_steps_) * sim_.step_s(); }
   void write_series(io::RunWriter& w) override { w.append_series(sim_.sample()); }
-  void write_snapshot(io::RunWriter& w) override { w.write_snapshot(sim_.steps_done(), sim_.time_s(), sim_.particles()); }
+  void write_snapshot(io::RunWriter& w) override {
+    w.write_snapshot(sim_.steps_done(), sim_.time_s(), sim_.particles(), mesh_wall_frames(sim_));
+  }
   void save_state(state::Writer& w) const override { w.object("dem", sim_); }
   std::string instability() const override { return sim_.instability(); }
 

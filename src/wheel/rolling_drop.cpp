@@ -240,11 +240,15 @@ void RollingDrop::update_phase() {
 }
 
 // The pad drop_height_m below the carcass's lowest point, the arm let go.
-void RollingDrop::release() {
+double RollingDrop::pad_height_if_released_m() const {
   double y_min = 1e300;
   for (const k::Vec3& x : model_.carcass->positions()) y_min = std::min(y_min, x.y);
+  return y_min - cfg_.carcass.node_contact_radius_m - cfg_.drop.drop_height_m;
+}
+
+void RollingDrop::release() {
   pad_.present = true;
-  pad_.y_m = y_min - cfg_.carcass.node_contact_radius_m - cfg_.drop.drop_height_m;
+  pad_.y_m = pad_height_if_released_m();
   rig_.set_held(false);
   release_s_ = time_s();
   release_at_s_ = -1.0;

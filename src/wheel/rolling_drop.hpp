@@ -125,6 +125,10 @@ public:
   double window_s() const { return window_s_; }
   double impact_time_s() const { return impact_s_; }
   double pad_height_m() const { return pad_.y_m; }
+  bool pad_present() const { return pad_.present; }
+  // Where the release puts the pad: drop_height_m below the carcass's lowest
+  // point (its nodes' contact radius included), as the wheel stands now.
+  double pad_height_if_released_m() const;
   // The wheel's mass as the identification takes it (the thesis's m): rim
   // and hub, carcass, charge, kg.
   double wheel_mass_kg() const;

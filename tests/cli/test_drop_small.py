@@ -111,7 +111,45 @@ def test_sensors_in_run_h5(drop):
         assert -11.0 < np.median(fall[len(fall) // 2:]) < -8.0
         assert "config_text" in f.attrs and "code_version" in f.attrs
         assert f["wheel/balance_j"].shape[0] == f["wheel/time_s"].shape[0]
+        # Self-describing: every dataset says its unit; codes and counts are
+        # integers, the codes explained; the probe angles a numeric array;
+        # series and snapshots compressed.
+        datasets = []
+        f.visititems(lambda name, o: datasets.append(name) if isinstance(o, h5py.Dataset) else None)
+        assert datasets and all("units" in f[d].attrs for d in datasets), [d for d in datasets
+                                                                          if "units" not in f[d].attrs]
+        assert f["sensors/time_s"].attrs["units"] == "s" and f["sensors/pad_force_n"].attrs["units"] == "N"
+        assert f["series/walls/rim/torque_nm"].attrs["units"] == "N m"
+        for code in ("sensors/phase", "wheel/phase", "wheel/escaped", "series/step"):
+            assert f[code].dtype.kind == "i" and f[code].attrs["units"] == "1", code
+        assert f["sensors/phase"].attrs["codes"] == "0 hold, 1 fall, 2 contact, 3 done"
+        assert list(f.attrs["radius_probe_angles_deg"]) == [-90.0, 0.0, 90.0, 180.0]
+        # Snapshots compressed; the series, truncated on resume, not (docs/output_format.md).
+        assert f["series/time_s"].compression is None and f["sensors/time_s"].compression is None
+        assert f["snapshots/0000000/position_m"].compression == "gzip"
+        # The wheel beside the spheres: rim and carcass surfaces, the links with their tensions.
+        assert f["meshes/carcass/cells"].shape[1] == 3 and f["meshes/carcass_links/cells"].shape[1] == 2
+        last = sorted(f["snapshots"])[-1]
+        m = f["snapshots"][last]["meshes"]
+        n_nodes = f["snapshots"][last]["meshes/carcass/position_m"].shape[0]
+        assert m["carcass_links/position_m"].shape == (n_nodes, 3)
+        assert m["carcass_links/tension_n"].shape == (f["meshes/carcass_links/cells"].shape[0],)
+        assert m["carcass_links/tension_n"][:].max() > 0 and m["carcass_links/tension_n"][:].min() >= 0
+        assert m["rim/position_m"].shape[1] == 3
+        # The pad at its height once placed.
+        assert np.allclose(m["pad/position_m"][:, 1], s["pad_height_m"]) and f["meshes/pad/cells"].shape == (2, 3)
+        # Denser snapshots in the 0.25 s after the impact.
+        times = sorted(f["snapshots"][k].attrs["time_s"] for k in f["snapshots"])
+        gaps = np.diff(times)
+        impact = s["impact_time_s"]
+        after = [g for t, g in zip(times[1:], gaps) if impact < t <= impact + 0.25]
+        assert after and max(after) < 0.2 * np.median(gaps)
         assert s["identified"]["mass_kg"] == pytest.approx(s["wheel_mass_kg"])
+    # Each object its own temporal collection in run.xdmf, the particles first.
+    xdmf = (out / "run.xdmf").read_text()
+    grids = [line.split('"')[1] for line in xdmf.splitlines() if 'CollectionType="Temporal"' in line]
+    assert grids == ["particles", "rim", "carcass", "carcass_links", "pad"], grids
+    assert 'Name="tension_n"' in xdmf
 
 
 def test_record_goes_through_pfwheel_identify(drop):

@@ -26,7 +26,7 @@ SRC = HERE.parent.parent
 POSTPROC = SRC / "postproc"
 DATA = HERE / "data" / "drop_small"
 PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-SCRIPTS = ("plot_drop.py", "plot_identify.py", "pfw_record.py")
+SCRIPTS = ("plot_drop.py", "plot_identify.py", "pfw_record.py", "critical_speed.py", "plot_zeta_rpm.py", "render_run.py")
 
 
 def run(script, args, env=None, cwd=None):

@@ -233,6 +233,12 @@ def test_a_drop_sweep_has_the_identified_model(tmp_path):
         assert float(x["timefit_zeta"]) == ident["timefit"]["zeta"]
         assert x["pia_certified"] in ("0", "1")
     assert [x["wheel_test.rpm"] for x in r] == ["131", "0"]
+    # zeta against rpm beside the measured table (postproc/plot_zeta_rpm.py).
+    p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "postproc", "plot_zeta_rpm.py"), str(out)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "2 simulated drops, 8 measured conditions" in p.stdout
+    assert (out / "zeta_vs_rpm.png").stat().st_size > 10000
 
 
 def slurm_up():
