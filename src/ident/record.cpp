@@ -152,6 +152,12 @@ void validate_record(const Record& r) {
   // jitter that would matter at 500 Hz and far above the rounding of times
   // printed with 6 or more significant digits.
   const double dt = r.time_s[1] - r.time_s[0];
+  // A step the sampling rate cannot be taken from (1e308 apart, or 1e-320):
+  // the tests below would pass it (inf - inf is NaN) and the stages after
+  // would fail by accident.
+  if (!std::isfinite(dt) || !std::isfinite(1.0 / dt) || !(dt > 0.0))
+    throw InputError(name, r.where(1), fmt(r.time_s[1]),
+                     "the first time step " + fmt(dt) + " s gives no finite sampling rate");
   for (std::size_t i = 1; i < n; ++i) {
     const double d = r.time_s[i] - r.time_s[i - 1];
     if (std::abs(d - dt) > 1e-4 * dt) {

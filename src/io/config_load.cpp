@@ -1,5 +1,7 @@
 #include "io/config_load.hpp"
 
+#include <charconv>
+
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -399,6 +401,12 @@ void apply_override(YAML::Node& root, const std::string& text, schema::Context& 
     throw InputError(ctx.file, where, "", "must be key.path=value");
   const std::string path = text.substr(0, eq);
   const std::string value_text = text.substr(eq + 1);
+  // Bounded before the regex: std::regex recurses once per character and a
+  // long enough key overflows the stack (found by fuzzing).
+  constexpr std::size_t kMaxKeyPath = 256;
+  if (path.size() > kMaxKeyPath)
+    throw InputError(ctx.file, "--set " + path.substr(0, 40) + "...", "",
+                     "key path longer than " + std::to_string(kMaxKeyPath) + " characters");
 
   static const std::regex seg_re(R"(([A-Za-z_][A-Za-z0-9_]*)(\[([0-9]+)\])?)");
   std::vector<PathSegment> segs;
@@ -407,7 +415,14 @@ void apply_override(YAML::Node& root, const std::string& text, schema::Context& 
     std::smatch m;
     if (!std::regex_match(part, m, seg_re))
       throw InputError(ctx.file, where, part, "not a key path segment (key or key[index])");
-    segs.push_back({m[1].str(), m[3].matched ? std::stol(m[3].str()) : -1});
+    long index = -1;
+    if (m[3].matched) {
+      const std::string digits = m[3].str();
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+      if (ec != std::errc() || end != digits.data() + digits.size() || index > 1'000'000)
+        throw InputError(ctx.file, where, part, "list index too large (at most 1000000)");
+    }
+    segs.push_back({m[1].str(), index});
   }
   if (path.back() == '.' || segs.empty()) throw InputError(ctx.file, where, path, "not a key path");
 

@@ -17,6 +17,10 @@ namespace pfw::io {
 
 namespace {
 
+// The most runs one sweep may have: far beyond any study here (the full map
+// is 144), and a bound on what a 1 kB file can make the loader allocate.
+constexpr std::int64_t kMaxTasks = 100000;
+
 const std::set<std::string> kTopKeys{"base", "grid", "points", "repeats", "threads_per_point", "slurm"};
 const std::set<std::string> kSlurmKeys{"partition", "time_limit", "mem_mb", "extra_args"};
 
@@ -36,7 +40,8 @@ std::string where_of(const std::string& section, std::size_t index, const std::s
   return section == "grid" ? "grid." + key : "points[" + std::to_string(index) + "]." + key;
 }
 
-std::int64_t read_int(const YAML::Node& n, const std::string& file, const std::string& key, std::int64_t min) {
+std::int64_t read_int(const YAML::Node& n, const std::string& file, const std::string& key, std::int64_t min,
+                      std::int64_t max) {
   std::int64_t v = 0;
   bool ok = n.IsScalar() && n.Tag() != "!";
   if (ok) {
@@ -48,14 +53,22 @@ std::int64_t read_int(const YAML::Node& n, const std::string& file, const std::s
       ok = false;
     }
   }
-  if (!ok || v < min)
-    throw InputError(file, key, schema::show(n), "must be a whole number >= " + std::to_string(min));
+  if (!ok || v < min || v > max)
+    throw InputError(file, key, schema::show(n),
+                     "must be a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
   return v;
 }
 
 std::string read_string(const YAML::Node& n, const std::string& file, const std::string& key) {
   if (!n.IsScalar()) throw InputError(file, key, schema::show(n), "must be a string");
   return n.Scalar();
+}
+
+// A map key as text; a key that is a list or a map is refused.
+std::string key_text(const YAML::Node& key, const std::string& file, const std::string& section) {
+  if (!key.IsScalar())
+    throw InputError(file, section, schema::show(key), "keys must be plain names (key paths), not lists or maps");
+  return key.Scalar();
 }
 
 // A point's (key, value node) pairs, checked for shape (not yet for meaning).
@@ -66,12 +79,19 @@ std::vector<PointValues> grid_points(const YAML::Node& grid, const std::string& 
     throw InputError(file, "grid", schema::show(grid), "must be a map of key paths to non-empty lists of values");
   std::vector<std::pair<std::string, std::vector<YAML::Node>>> axes;
   for (const auto& kv : grid) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = key_text(kv.first, file, "grid");
     const YAML::Node& vals = kv.second;
     if (!vals.IsSequence() || vals.size() == 0)
       throw InputError(file, "grid." + key, schema::show(vals), "must be a non-empty list of values");
     std::vector<YAML::Node> v(vals.begin(), vals.end());
     axes.emplace_back(key, std::move(v));
+  }
+  std::int64_t count = 1;  // the product's size, checked before it is built
+  for (const auto& [key, vals] : axes) {
+    count *= static_cast<std::int64_t>(vals.size());
+    if (count > kMaxTasks)
+      throw InputError(file, "grid", "", "the grid's product has more than " + std::to_string(kMaxTasks) +
+                                             " points (split the sweep)");
   }
   std::vector<PointValues> out{{}};
   for (const auto& [key, vals] : axes) {  // row-major: the first key varies slowest
@@ -134,7 +154,7 @@ SweepSpec load_sweep_file(const std::filesystem::path& path) {
   }
   if (!root.IsMap()) throw InputError(file, "", "", "must be a map with base: and grid: and/or points:");
   for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_text(kv.first, file, "");
     if (kTopKeys.count(k) == 0)
       throw InputError(file, k, "", "unknown sweep key (allowed: base, grid, points, repeats, threads_per_point, slurm)");
   }
@@ -146,18 +166,18 @@ SweepSpec load_sweep_file(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(s.base_config))
     throw InputError(file, "base", base, "no such config file (" + s.base_config.string() + ")");
   s.wheel_test = is_wheel_test_config(s.base_config);
-  if (root["repeats"]) s.repeats = static_cast<int>(read_int(root["repeats"], file, "repeats", 1));
+  if (root["repeats"]) s.repeats = static_cast<int>(read_int(root["repeats"], file, "repeats", 1, kMaxTasks));
   if (root["threads_per_point"])
-    s.threads_per_point = static_cast<int>(read_int(root["threads_per_point"], file, "threads_per_point", 1));
+    s.threads_per_point = static_cast<int>(read_int(root["threads_per_point"], file, "threads_per_point", 1, 1024));
   if (const YAML::Node sl = root["slurm"]) {
     if (!sl.IsMap()) throw InputError(file, "slurm", schema::show(sl), "must be a map");
     for (const auto& kv : sl)
-      if (kSlurmKeys.count(kv.first.as<std::string>()) == 0)
-        throw InputError(file, "slurm." + kv.first.as<std::string>(), "",
+      if (kSlurmKeys.count(key_text(kv.first, file, "slurm")) == 0)
+        throw InputError(file, "slurm." + kv.first.Scalar(), "",
                          "unknown key (allowed: partition, time_limit, mem_mb, extra_args)");
     if (sl["partition"]) s.slurm.partition = read_string(sl["partition"], file, "slurm.partition");
     if (sl["time_limit"]) s.slurm.time_limit = read_string(sl["time_limit"], file, "slurm.time_limit");
-    if (sl["mem_mb"]) s.slurm.mem_mb = read_int(sl["mem_mb"], file, "slurm.mem_mb", 1);
+    if (sl["mem_mb"]) s.slurm.mem_mb = read_int(sl["mem_mb"], file, "slurm.mem_mb", 1, std::int64_t{1} << 40);
     if (const YAML::Node ex = sl["extra_args"]) {
       if (!ex.IsSequence()) throw InputError(file, "slurm.extra_args", schema::show(ex), "must be a list of strings");
       for (std::size_t i = 0; i < ex.size(); ++i)
@@ -187,18 +207,25 @@ SweepSpec load_sweep_file(const std::filesystem::path& path) {
         throw InputError(file, "points[" + std::to_string(i) + "]", schema::show(p),
                          "must be a non-empty map {key.path: value}");
       PointValues v;
-      for (const auto& kv : p) v.emplace_back(kv.first.as<std::string>(), kv.second);
+      for (const auto& kv : p) v.emplace_back(key_text(kv.first, file, "points[" + std::to_string(i) + "]"), kv.second);
       points.push_back(std::move(v));
       sources.push_back({"points", i});
     }
   }
 
+  if (static_cast<std::int64_t>(points.size()) * s.repeats > kMaxTasks)
+    throw InputError(file, "repeats", std::to_string(s.repeats),
+                     std::to_string(points.size()) + " points x " + std::to_string(s.repeats) + " repeats is more than " +
+                         std::to_string(kMaxTasks) + " runs (split the sweep)");
   std::map<std::string, std::size_t> seen;  // a point's values as text -> its number
   for (std::size_t i = 0; i < points.size(); ++i) {
     std::vector<std::pair<std::string, std::string>> inputs;
     std::vector<std::string> overrides;
     std::string signature;
     for (const auto& [key, node] : points[i]) {
+      if (key.size() > 256)  // the config loader's bound on a key path, named here
+        throw InputError(file, where_of(sources[i].section, sources[i].index, key.substr(0, 40) + "..."), "",
+                         "key path longer than 256 characters");
       if (key == "time.seed" && s.repeats > 1)
         throw InputError(file, where_of(sources[i].section, sources[i].index, key), value_text(node),
                          "time.seed is set by repeats (base seed + 0 .. repeats - 1): sweep it with repeats: 1");

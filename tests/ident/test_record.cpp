@@ -84,6 +84,9 @@ TEST(Record, BadRecordsNameLineAndRule) {
       {"time_s,accel_mps2,wheel_angle_rad\n0,0,0\n0.002,0,6.2832\n", "line 3", "[0, 2 pi)"},
       {"time_s,accel_mps2\n0,0\n", "line 1", "too few samples"},
       {"# only = metadata\n", "line 1", "no header"},
+      // Found by fuzzing (tests/fuzz/findings/fuzz_record_csv): steps with no finite rate.
+      {"time_s,accel_mps2\n-1e308,0\n1e308,0\n", "line 3", "no finite sampling rate"},
+      {"time_s,accel_mps2\n0,0\n1e-320,0\n", "line 3", "no finite sampling rate"},
   };
   for (const auto& c : cases) {
     const auto e = refusal(c.text);

@@ -78,6 +78,12 @@ TEST(Overrides, PathsMustExistInTheSchema) {
   EXPECT_NE(error({"time.duration_s"}).rule().find("must be key.path=value"), std::string::npos);
   EXPECT_NE(error({"=3"}).rule().find("must be key.path=value"), std::string::npos);
   EXPECT_NE(error({"time..duration_s=3"}).rule().find("not a key path segment"), std::string::npos);
+  // Found by fuzzing (tests/fuzz/findings): an index past long's range threw
+  // std::out_of_range, a 60,000-character key overflowed std::regex's stack.
+  EXPECT_NE(error({"walls[99999999999999999999].motion.rpm=1"}).rule().find("list index too large"),
+            std::string::npos);
+  EXPECT_NE(error({std::string(60000, 'a') + "=1"}).rule().find("key path longer than 256 characters"),
+            std::string::npos);
   EXPECT_NE(error({"gravity_mps2=[0,"}).rule().find("value is not valid YAML"), std::string::npos);
 }
 

@@ -180,10 +180,19 @@ def test_two_sweeps_in_one_folder_refused(tmp_path):
     ("points:\n  - walls[7].motion.rpm: 60\n", "points[0].walls[7].motion.rpm", "no index 7"),
     ("points:\n  - time.seed: 4\nrepeats: 2\n", "points[0].time.seed", "set by repeats"),
     ("points:\n  - time.duration_s: 0.1\n  - time.duration_s: 0.1\n", "points[1]", "every point must differ"),
-    ("repeats: 0\npoints:\n  - time.duration_s: 0.1\n", "repeats: value '0'", "whole number >= 1"),
+    ("repeats: 0\npoints:\n  - time.duration_s: 0.1\n", "repeats: value '0'", "whole number in [1, 100000]"),
     ("gird:\n  time.duration_s: [0.1]\n", "gird", "unknown sweep key"),
     ("repeats: 2\n", "", "needs grid: and/or points:"),
     ("slurm: {partition: debug, mem: 3}\npoints:\n  - time.duration_s: 0.1\n", "slurm.mem", "unknown key"),
+    # Found by fuzzing (tests/fuzz/findings/fuzz_sweep_file): each was an internal error, a crash or all memory.
+    ("grid: {[a, b]: [1]}\n", "grid: value '[a, b]'", "keys must be plain names"),
+    ("repeats: 2147483648\npoints:\n  - time.duration_s: 0.1\n", "repeats", "whole number in [1, 100000]"),
+    pytest.param("grid:\n" + "".join(f"  k{i}: [1, 2]\n" for i in range(17)), "grid", "more than 100000 points",
+                 id="grid-of-2^17-points"),
+    ("points:\n  - walls[99999999999999999999].motion.rpm: 1\n", "points[0].walls[99999999999999999999].motion.rpm",
+     "list index too large"),
+    pytest.param("points:\n  - ? " + "a" * 40000 + "\n    : 1\n", "points[0]." + "a" * 40 + "...",
+                 "key path longer than 256", id="key-of-40000-characters"),
 ])
 def test_bad_sweep_files_stop_before_any_run(tmp_path, body, where, rule):
     f = tiny_sweep_file(tmp_path, body)
