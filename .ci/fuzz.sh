@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Fuzzes every parser of user input (tests/fuzz/README.md): builds the fuzz
+# preset (clang, libFuzzer, ASan+UBSan) and runs each harness for SECONDS over
+# a scratch copy of its seed corpus, one at a time (one core).
+#
+#   .ci/fuzz.sh [SECONDS] [HARNESS...]     SECONDS per harness, default 60;
+#                                          HARNESS: fuzz_stl ... (default: all)
+#
+# Exit 0: no finding; 1: some harness found something (crash, sanitizer
+# report, leak, timeout, out of memory: the input and the fuzzer's log are in
+# build/fuzz/fuzz-findings/<harness>/); 2: bad arguments or the build failed.
+# Environment: PFW_FUZZ_BUILD_JOBS (default 1), PFW_FUZZ_RSS_LIMIT_MB (2048),
+# PFW_FUZZ_TIMEOUT (seconds one input may take, default 30; 60 for sweeps).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+
+secs=${1:-60}
+if ! [[ $secs =~ ^[1-9][0-9]*$ ]]; then
+  echo "usage: $0 [SECONDS] [HARNESS...]" >&2
+  exit 2
+fi
+shift $(($# > 0 ? 1 : 0))
+
+# clang with libFuzzer and the sanitizer runtimes, and LLVM's OpenMP (the
+# project needs OpenMP): Debian bookworm's clang 14.
+if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libomp-dev 2>/dev/null | grep -q "install ok installed"; then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "fuzz.sh: needs clang and libomp-dev (apt-get install -y clang libomp-dev)" >&2
+    exit 2
+  fi
+  bash .ci/install-deps.sh
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends clang libomp-dev || exit 2
+fi
+
+cmake --preset fuzz >/dev/null || exit 2
+cmake --build --preset fuzz -j "${PFW_FUZZ_BUILD_JOBS:-1}" || exit 2
+
+if (($# > 0)); then
+  harnesses=("$@")
+else
+  harnesses=()
+  for f in tests/fuzz/fuzz_*.cpp; do harnesses+=("$(basename "$f" .cpp)"); done
+fi
+
+bin=build/fuzz/tests/fuzz
+work=build/fuzz/fuzz-work
+findings=build/fuzz/fuzz-findings
+rss=${PFW_FUZZ_RSS_LIMIT_MB:-2048}
+failed=()
+printf '%-20s %8s %10s %8s %7s  %s\n' harness seconds execs cov ft result
+for h in "${harnesses[@]}"; do
+  if [[ ! -x $bin/$h ]]; then
+    echo "fuzz.sh: no harness $bin/$h" >&2
+    exit 2
+  fi
+  w=$work/$h
+  rm -rf "$w"
+  mkdir -p "$w/corpus" "$w/artifacts"
+  cp tests/fuzz/corpus/"$h"/* "$w/corpus/" 2>/dev/null || true
+  args=(-max_total_time="$secs" -rss_limit_mb="$rss" -print_final_stats=1 -artifact_prefix="$PWD/$w/artifacts/")
+  case $h in
+    fuzz_sweep_file) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-60}" -dict=tests/fuzz/yaml.dict) ;;
+    fuzz_scene_config | fuzz_wheel_config) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}" -dict=tests/fuzz/yaml.dict) ;;
+    *) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}") ;;
+  esac
+  OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive "$bin/$h" "${args[@]}" "$w/corpus" >"$w/fuzz.log" 2>&1
+  rc=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$w/fuzz.log" | tail -1)
+  last=$(grep -E '^#[0-9]+.*cov: ' "$w/fuzz.log" | tail -1)
+  cov=$(sed -nE 's/.*cov: ([0-9]+).*/\1/p' <<<"$last")
+  ft=$(sed -nE 's/.*ft: ([0-9]+).*/\1/p' <<<"$last")
+  result=ok
+  if ((rc != 0)) || [[ -n $(ls -A "$w/artifacts") ]]; then
+    result="FINDING (exit $rc)"
+    failed+=("$h")
+    mkdir -p "$findings/$h"
+    cp "$w"/artifacts/* "$w/fuzz.log" "$findings/$h/" 2>/dev/null
+  fi
+  printf '%-20s %8s %10s %8s %7s  %s\n' "$h" "$secs" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$result"
+done
+
+if ((${#failed[@]})); then
+  for h in "${failed[@]}"; do
+    echo
+    echo "=== $h: $(ls "$findings/$h" | grep -v '^fuzz.log$' | tr '\n' ' ')"
+    grep -E '==pfw-fuzz==|ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|SUMMARY:' "$findings/$h/fuzz.log" | head -5
+    echo "(reproduce: $bin/$h $findings/$h/<input>; whole log: $findings/$h/fuzz.log)"
+  done
+  exit 1
+fi
+echo "fuzz.sh: no findings"

@@ -1,0 +1,66 @@
+# libFuzzer harnesses for every parser of user input (tests/fuzz/README.md).
+# Reached only with PFW_FUZZ=ON (tests/CMakeLists.txt), i.e. the fuzz preset:
+#   cmake --preset fuzz && cmake --build --preset fuzz -j1 && ctest --preset fuzz
+# The preset compiles everything (the pfw libraries too) with
+#   -fsanitize=address,undefined -fsanitize=fuzzer-no-link -fno-sanitize-recover=undefined
+# through CMAKE_CXX_FLAGS (no change to src/ or to pfw_flags); the harnesses
+# add -fsanitize=fuzzer (libFuzzer's main).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PFW_FUZZ needs clang (libFuzzer): configure with the fuzz preset "
+                      "(CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+# clang does not know GCC's -ftree-loop-vectorize, which src/core/CMakeLists.txt
+# sets on pair_forces.cpp ("clang++: error: unknown argument"): the only thing
+# in the project that stops a clang build. In this (clang-only) build the same
+# source gets clang's spelling of it, -fvectorize; the proper fix belongs in
+# src/core/CMakeLists.txt (-ftree-vectorize, which both compilers accept, or a
+# compiler check).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/pair_forces.cpp
+  DIRECTORY ${PROJECT_SOURCE_DIR}/src/core
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fvectorize")
+
+set(PFW_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz.<name> test fuzzes its harness for")
+set(PFW_FUZZ_RSS_LIMIT_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb of the fuzz tests")
+
+add_custom_target(pfw_fuzzers)
+
+# pfw_fuzzer(NAME LIB [DICT file] [TIMEOUT s])
+#   NAME: tests/fuzz/NAME.cpp, corpus tests/fuzz/corpus/NAME/; LIB: what it links.
+#   The ctest test fuzz.NAME copies the corpus to a scratch folder (the seeds
+#   in the source tree are never touched) and fuzzes for PFW_FUZZ_SECONDS.
+function(pfw_fuzzer name lib)
+  cmake_parse_arguments(PARSE_ARGV 2 F "" "DICT;TIMEOUT" "")
+  if(NOT F_TIMEOUT)
+    set(F_TIMEOUT 30)
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${lib} pfw_common)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE PFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  add_dependencies(pfw_fuzzers ${name})
+  set(dict_arg "")
+  if(F_DICT)
+    set(dict_arg "-DDICT=${CMAKE_CURRENT_SOURCE_DIR}/${F_DICT}")
+  endif()
+  add_test(NAME fuzz.${name}
+           COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${name}>
+                   -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work/${name}
+                   -DSECONDS=${PFW_FUZZ_SECONDS} -DRSS_LIMIT_MB=${PFW_FUZZ_RSS_LIMIT_MB}
+                   -DTIMEOUT=${F_TIMEOUT} ${dict_arg}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+  math(EXPR ctest_timeout "${PFW_FUZZ_SECONDS} + 300")
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT ${ctest_timeout}
+                       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+endfunction()
+
+pfw_fuzzer(fuzz_scene_config pfw_io DICT yaml.dict)
+pfw_fuzzer(fuzz_wheel_config pfw_io DICT yaml.dict)
+pfw_fuzzer(fuzz_sweep_file pfw_io DICT yaml.dict TIMEOUT 60)
+pfw_fuzzer(fuzz_record_csv pfw_ident)
+pfw_fuzzer(fuzz_checkpoint pfw_io)
+pfw_fuzzer(fuzz_stl pfw_io)
+pfw_fuzzer(fuzz_record_h5 pfw_io)

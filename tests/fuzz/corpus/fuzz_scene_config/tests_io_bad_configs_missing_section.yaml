@@ -1,0 +1,6 @@
+# A minimal drum config with one defect (see tests/io/CMakeLists.txt).
+time: {duration_s: 0.1}
+particles: {material: pp, radius_m: 0.00635, count: 100}
+walls:
+  - {name: drum, kind: cylinder, material: pp, radius_m: 0.15, length_m: 0.1, motion: {rpm: 131}}
+  - {name: end_lo, kind: disc, material: pp, point_m: [0, 0, -0.05], normal: [0, 0, 1], disc_radius_m: 0.15, motion: {rpm: 131}}

@@ -1,0 +1,3 @@
+base: tiny_drum.yaml
+grid:
+  [a, b]: [1]
