@@ -10,7 +10,9 @@
 # report, leak, timeout, out of memory: the input and the fuzzer's log are in
 # build/fuzz/fuzz-findings/<harness>/); 2: bad arguments or the build failed.
 # Environment: PFW_FUZZ_BUILD_JOBS (default 1), PFW_FUZZ_RSS_LIMIT_MB (2048),
-# PFW_FUZZ_TIMEOUT (seconds one input may take, default 30; 60 for sweeps).
+# PFW_FUZZ_TIMEOUT (seconds one input may take, default 30; 60 for sweeps),
+# PFW_FUZZ_EXCLUDE (harnesses to leave out of the default set, e.g.
+# "fuzz_record_h5": it mostly fuzzes libhdf5, which does not survive it).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,7 +41,10 @@ if (($# > 0)); then
   harnesses=("$@")
 else
   harnesses=()
-  for f in tests/fuzz/fuzz_*.cpp; do harnesses+=("$(basename "$f" .cpp)"); done
+  for f in tests/fuzz/fuzz_*.cpp; do
+    h=$(basename "$f" .cpp)
+    [[ " ${PFW_FUZZ_EXCLUDE:-} " == *" $h "* ]] || harnesses+=("$h")
+  done
 fi
 
 bin=build/fuzz/tests/fuzz

@@ -40,6 +40,12 @@ bool read_dataset(hid_t g, const char* name, std::vector<double>& v, const std::
     throw InputError(file, where + "/" + name, "", "dataset must be one-dimensional");
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.id, &n, nullptr);
+  // A record's length is bounded before anything is allocated: a damaged or
+  // hostile file can claim 2^61 samples (found by fuzzing). 1e8 samples is
+  // 55 h at 500 Hz, far past any drop record.
+  constexpr hsize_t kMaxSamples = 100'000'000;
+  if (n > kMaxSamples)
+    throw InputError(file, where + "/" + name, std::to_string(n), "more than 100000000 samples: not a drop record");
   v.resize(std::size_t(n));
   if (H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw InputError(file, where + "/" + name, "", "cannot read as float64");

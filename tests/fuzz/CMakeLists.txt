@@ -25,12 +25,12 @@ set(PFW_FUZZ_RSS_LIMIT_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb of the fuzz
 
 add_custom_target(pfw_fuzzers)
 
-# pfw_fuzzer(NAME LIB [DICT file] [TIMEOUT s])
+# pfw_fuzzer(NAME LIB [DICT file] [TIMEOUT s] [LABELS extra...])
 #   NAME: tests/fuzz/NAME.cpp, corpus tests/fuzz/corpus/NAME/; LIB: what it links.
 #   The ctest test fuzz.NAME copies the corpus to a scratch folder (the seeds
 #   in the source tree are never touched) and fuzzes for PFW_FUZZ_SECONDS.
 function(pfw_fuzzer name lib)
-  cmake_parse_arguments(PARSE_ARGV 2 F "" "DICT;TIMEOUT" "")
+  cmake_parse_arguments(PARSE_ARGV 2 F "" "DICT;TIMEOUT" "LABELS")
   if(NOT F_TIMEOUT)
     set(F_TIMEOUT 30)
   endif()
@@ -53,7 +53,7 @@ function(pfw_fuzzer name lib)
                    -DTIMEOUT=${F_TIMEOUT} ${dict_arg}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
   math(EXPR ctest_timeout "${PFW_FUZZ_SECONDS} + 300")
-  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT ${ctest_timeout}
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS "fuzz;${F_LABELS}" TIMEOUT ${ctest_timeout}
                        ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endfunction()
 
@@ -63,4 +63,7 @@ pfw_fuzzer(fuzz_sweep_file pfw_io DICT yaml.dict TIMEOUT 60)
 pfw_fuzzer(fuzz_record_csv pfw_ident)
 pfw_fuzzer(fuzz_checkpoint pfw_io)
 pfw_fuzzer(fuzz_stl pfw_io)
-pfw_fuzzer(fuzz_record_h5 pfw_io)
+# Mostly fuzzes Debian's libhdf5 1.10.8, which crashes and leaks on damaged
+# files (tests/fuzz/findings/README.md): label hdf5, so that
+# `ctest --preset fuzz -LE hdf5` can leave it out.
+pfw_fuzzer(fuzz_record_h5 pfw_io LABELS hdf5)

@@ -29,6 +29,8 @@ pfw_identify_refuses(nonnumeric ${_data}/bad_nonnumeric.csv "bad_nonnumeric.csv:
 pfw_identify_refuses(time_not_increasing ${_data}/bad_time_not_increasing.csv "line 6: value '0.002': time_s must increase")
 pfw_identify_refuses(uneven ${_data}/bad_uneven.csv "line 5: value '0.007': time_s not evenly sampled")
 pfw_identify_refuses(nan ${_data}/bad_nan.csv "line 3: value 'nan': NaN or infinite value")
+# An HDF5 record claiming 2^40 samples (found by fuzzing): refused before any allocation.
+pfw_identify_refuses(huge_extent ${_data}/bad_huge_extent.h5:/record "more than 100000000 samples: not a drop record")
 pfw_identify_refuses(inf ${_data}/bad_inf.csv "line 4: value '-inf': NaN or infinite value")
 pfw_identify_refuses(missing_column ${_data}/bad_missing_column.csv "line 2: .*missing column 'accel_mps2'")
 pfw_identify_refuses(cell_count ${_data}/bad_cell_count.csv "line 3: .*expected 2 cells")
