@@ -21,6 +21,7 @@ ChargeResult ChargeMeasures::result() const {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   const double pi = 3.14159265358979323846;
   r.window_s = last_time_s_ - first_time_s_;
+  r.window_start_s = first_time_s_;
   r.mean_omega_radps = r.window_s > 0 ? vessel_turned_rad_ / r.window_s : last_omega_radps_;
   r.revolutions_measured = std::fabs(vessel_turned_rad_) / (2.0 * pi);
   // The mean offset vector over the window and over each half of it.
@@ -30,11 +31,25 @@ ChargeResult ChargeMeasures::result() const {
     return to > from ? m * (1.0 / static_cast<double>(to - from)) : m;
   };
   const std::size_t n = sample_times_s_.size();
-  const double mid_s = 0.5 * (first_time_s_ + last_time_s_);
-  const std::size_t half = static_cast<std::size_t>(
-      std::lower_bound(sample_times_s_.begin(), sample_times_s_.end(), mid_s) - sample_times_s_.begin());
-  r.com_offset_mm = 1e3 * k::norm(mean_offset(0, n));
-  r.com_drift_mm = half > 0 && half < n ? 1e3 * k::norm(mean_offset(half, n) - mean_offset(0, half)) : nan;
+  // The time mean over the window (the trapezoid rule: its two end samples
+  // half each, so a window of whole turns weighs every angle the same).
+  k::Vec3 integral{0, 0, 0};
+  for (std::size_t s = 0; s + 1 < n; ++s) {
+    const k::Vec3 a{com_offsets_m_[3 * s], com_offsets_m_[3 * s + 1], com_offsets_m_[3 * s + 2]};
+    const k::Vec3 b{com_offsets_m_[3 * s + 3], com_offsets_m_[3 * s + 4], com_offsets_m_[3 * s + 5]};
+    integral = integral + (0.5 * (sample_times_s_[s + 1] - sample_times_s_[s])) * (a + b);
+  }
+  r.com_offset_mm = 1e3 * k::norm(r.window_s > 0 ? integral * (1.0 / r.window_s) : mean_offset(0, n));
+  // The first and the last floor(revolutions / 2) whole revolutions, counted
+  // in samples (they are even in the vessel's turn; their times carry up to a
+  // step's jitter, which a cut by time would let add or drop a sample).
+  const double whole = std::floor(r.revolutions_measured / 2.0 + 1e-6);
+  r.com_drift_mm = nan;
+  if (whole >= 1.0 && n > 1 && r.window_s > 0) {
+    const double per_rev = 2.0 * pi / std::fabs(r.mean_omega_radps) / (r.window_s / static_cast<double>(n - 1));
+    const auto span = static_cast<std::size_t>(std::llround(whole * per_rev));
+    if (span > 0 && span < n) r.com_drift_mm = 1e3 * k::norm(mean_offset(n - span, n) - mean_offset(0, span));
+  }
   r.granular_temperature_mps = std::sqrt(sum_rel_speed_sq_ / static_cast<double>(particle_samples_));
   const double w = std::fabs(r.mean_omega_radps);
   r.granular_temperature_frac = w > 0 ? r.granular_temperature_mps / (w * reference_radius_m_) : nan;

@@ -3,14 +3,19 @@
 // from its particles alone, over a window of whole revolutions (issue 14;
 // docs/critical_speed.md):
 //
-//   com_offset_mm               |mean over the window of the charge's centre
-//                               of mass offset from the axis| (the offset in
-//                               the plane across the axis), mm. A charge
+//   com_offset_mm               |time mean over the window (trapezoid) of the
+//                               charge's centre of mass offset from the axis|
+//                               (the offset in the plane across the axis), mm. A charge
 //                               pressed evenly against the wall is centred:
 //                               the offset falls towards 0 past the critical speed.
-//   com_drift_mm                |mean offset of the window's second half -
-//                               of its first half|, mm: large when the charge
-//                               is still changing (the run is flagged unsteady).
+//   com_drift_mm                |mean offset over the window's last whole
+//                               revolutions - over its first|, mm (each
+//                               span floor(revolutions / 2) whole
+//                               revolutions, so that a lopsided charge
+//                               turning rigidly with the vessel, whose lab
+//                               offset goes round with it, cancels in each):
+//                               large when the charge is still changing (the
+//                               run is flagged unsteady); NaN under 2 revolutions.
 //   granular_temperature_mps    rms over particles and samples of the
 //                               velocity relative to the vessel's rigid
 //                               rotation, |v - omega x (x - axis)|, m/s
@@ -48,7 +53,7 @@ struct ChargeResult {
   double granular_temperature_mps = 0, granular_temperature_frac = 0;
   double fraction_near_wall = 0, fraction_corotating = 0;
   double revolutions_measured = 0;
-  double window_s = 0, mean_omega_radps = 0;
+  double window_s = 0, window_start_s = 0, mean_omega_radps = 0;
   std::int64_t samples = 0;
 };
 
@@ -72,6 +77,7 @@ public:
   std::int64_t samples() const { return samples_; }
   double window_s() const { return samples_ > 0 ? last_time_s_ - first_time_s_ : 0.0; }
   double first_time_s() const { return first_time_s_; }
+  double near_wall_gap_m() const { return near_wall_gap_m_; }
   ChargeResult result() const;
 
   template <class Archive, class Self>

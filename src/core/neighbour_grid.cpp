@@ -2,27 +2,45 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace pfw {
 
 void NeighbourGrid::bin(const double* x, const double* y, const double* z, std::size_t n,
-                        double min_cell_m) {
+                        double min_cell_m, const Periodic& periodic) {
+  periodic_ = periodic;
+  const int pa = periodic.axis;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   const double* c[3] = {x, y, z};
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], c[d][i]); hi[d] = std::max(hi[d], c[d][i]); }
   if (n == 0) for (int d = 0; d < 3; ++d) { lo[d] = 0; hi[d] = 0; }
-  cell_m_ = min_cell_m;
+  if (pa >= 0) {
+    lo[pa] = periodic.min_m;
+    const long cells = static_cast<long>(periodic.length_m / min_cell_m);
+    if (cells < 3)
+      throw std::invalid_argument("NeighbourGrid: the period " + std::to_string(periodic.length_m) +
+                                  " m holds fewer than 3 cells of " + std::to_string(min_cell_m) + " m");
+    dims_[pa] = cells;
+    cell_m_[pa] = periodic.length_m / static_cast<double>(cells);
+  }
+  double width = min_cell_m;
   // Bound the cell count (a particle thrown far away must not blow the grid
-  // up): at most ~4 cells per particle, coarsening if needed.
+  // up): at most ~4 cells per particle, coarsening the open axes if needed.
   for (;;) {
     double cells = 1;
+    bool coarsenable = false;
     for (int d = 0; d < 3; ++d) {
-      dims_[d] = std::max<long>(1, static_cast<long>((hi[d] - lo[d]) / cell_m_) + 1);
+      if (d != pa) {
+        dims_[d] = std::max<long>(1, static_cast<long>((hi[d] - lo[d]) / width) + 1);
+        cell_m_[d] = width;
+        coarsenable |= dims_[d] > 1;
+      }
       cells *= static_cast<double>(dims_[d]);
     }
-    if (cells <= 4.0 * static_cast<double>(n) + 64.0) break;
-    cell_m_ *= 1.25;
+    if (cells <= 4.0 * static_cast<double>(n) + 64.0 || !coarsenable) break;
+    width *= 1.25;
   }
   for (int d = 0; d < 3; ++d) lo_[d] = lo[d];
   const std::size_t ncell = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
@@ -30,8 +48,10 @@ void NeighbourGrid::bin(const double* x, const double* y, const double* z, std::
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     long q[3];
-    for (int d = 0; d < 3; ++d)
-      q[d] = std::clamp<long>(static_cast<long>((c[d][i] - lo_[d]) / cell_m_), 0, dims_[d] - 1);
+    for (int d = 0; d < 3; ++d) {
+      const long raw = static_cast<long>(std::floor((c[d][i] - lo_[d]) / cell_m_[d]));
+      q[d] = d == pa ? ((raw % dims_[d]) + dims_[d]) % dims_[d] : std::clamp<long>(raw, 0, dims_[d] - 1);
+    }
     const auto cell = static_cast<std::uint32_t>((q[0] * dims_[1] + q[1]) * dims_[2] + q[2]);
     cell_of_[i] = cell;
     ++cell_start_[cell + 1];
@@ -76,6 +96,18 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
   auto cell_at = [this](long ix, long iy, long iz) {
     return static_cast<std::size_t>((ix * dims_[1] + iy) * dims_[2] + iz);
   };
+  // Along a periodic axis cells wrap round (index d in [-dims, 2 dims)).
+  const int pa = periodic_.axis;
+  const auto wrap_index = [this, pa](int d, long q) {
+    return d == pa ? (q < 0 ? q + dims_[d] : q >= dims_[d] ? q - dims_[d] : q) : q;
+  };
+  // The squared distance between the nearest images of i and j.
+  const Periodic per = periodic_;
+  const auto dist2 = [&](std::uint32_t i, std::uint32_t j) {
+    double d[3] = {x[i] - x[j], y[i] - y[j], z[i] - z[j]};
+    if (pa >= 0) d[pa] -= per.image(d[pa]);
+    return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  };
   static constexpr int kHalf[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
                                        {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
                                        {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
@@ -92,17 +124,16 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
       long cx, cy, cz;
       cell_coords(i, cx, cy, cz);
       const long cell = static_cast<long>(cell_of_[i]);
-      const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i] + 2.0 * half_skin_base_m;
+      const double ri = radius[i] + 2.0 * half_skin_base_m;
       auto test = [&](std::uint32_t j) {
         if (wide[j]) return;
-        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
         const double reach = ri + radius[j];
-        if (dx * dx + dy * dy + dz * dz < reach * reach) f.push_back(key(i, j));
+        if (dist2(i, j) < reach * reach) f.push_back(key(i, j));
       };
       for (std::uint32_t k = static_cast<std::uint32_t>(kk) + 1; k < cell_start_[static_cast<std::size_t>(cell) + 1]; ++k)
         test(cell_items_[k]);
       for (const auto& o : kHalf) {
-        const long ix = cx + o[0], iy = cy + o[1], iz = cz + o[2];
+        const long ix = wrap_index(0, cx + o[0]), iy = wrap_index(1, cy + o[1]), iz = wrap_index(2, cz + o[2]);
         if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) continue;
         const std::size_t c = cell_at(ix, iy, iz);
         for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) test(cell_items_[k]);
@@ -113,19 +144,26 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
   // pair of two wide particles taken by the one of lower index.
   std::vector<std::uint64_t>& fw = found[nblocks];
   for (const std::uint32_t w : wide_list) {
-    long cx, cy, cz;
-    cell_coords(w, cx, cy, cz);
-    const long m = static_cast<long>(std::ceil((radius[w] + half_skin_m[w] + rmax + hmax) / cell_m_));
-    for (long ix = std::max(0L, cx - m); ix <= std::min(dims_[0] - 1, cx + m); ++ix)
-      for (long iy = std::max(0L, cy - m); iy <= std::min(dims_[1] - 1, cy + m); ++iy)
-        for (long iz = std::max(0L, cz - m); iz <= std::min(dims_[2] - 1, cz + m); ++iz) {
-          const std::size_t c = cell_at(ix, iy, iz);
+    long cq[3];
+    cell_coords(w, cq[0], cq[1], cq[2]);
+    // The cells within reach along each axis: a range, or (periodic, the
+    // reach spanning the period) every cell once.
+    long from[3], to[3];
+    for (int d = 0; d < 3; ++d) {
+      const long m = static_cast<long>(std::ceil((radius[w] + half_skin_m[w] + rmax + hmax) / cell_m_[d]));
+      if (d == pa && 2 * m + 1 >= dims_[d]) { from[d] = 0; to[d] = dims_[d] - 1; }
+      else if (d == pa) { from[d] = cq[d] - m; to[d] = cq[d] + m; }
+      else { from[d] = std::max(0L, cq[d] - m); to[d] = std::min(dims_[d] - 1, cq[d] + m); }
+    }
+    for (long ix = from[0]; ix <= to[0]; ++ix)
+      for (long iy = from[1]; iy <= to[1]; ++iy)
+        for (long iz = from[2]; iz <= to[2]; ++iz) {
+          const std::size_t c = cell_at(wrap_index(0, ix), wrap_index(1, iy), wrap_index(2, iz));
           for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             const std::uint32_t j = cell_items_[k];
             if (j == w || (wide[j] && j < w)) continue;
-            const double dx = x[w] - x[j], dy = y[w] - y[j], dz = z[w] - z[j];
             const double reach = radius[w] + radius[j] + half_skin_m[w] + half_skin_m[j];
-            if (dx * dx + dy * dy + dz * dz < reach * reach) fw.push_back(key(w, j));
+            if (dist2(w, j) < reach * reach) fw.push_back(key(w, j));
           }
         }
   }

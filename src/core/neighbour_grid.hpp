@@ -15,8 +15,14 @@
 // list (i < j) sorted by (i, j), built in fixed blocks of particles whose
 // results are concatenated in block order: the list is the same whatever the
 // thread count.
+//
+// With periodic boundaries (core/periodic.hpp) the grid spans the period
+// along its axis, in at least 3 cells (so that the stencil never meets a
+// cell twice), its cells wrap around, and distances are between nearest images.
 #include <cstdint>
 #include <vector>
+
+#include "core/periodic.hpp"
 
 namespace pfw {
 
@@ -28,8 +34,10 @@ struct PairList {
 
 class NeighbourGrid {
 public:
-  // Bins the particles; the cell width is at least min_cell_m.
-  void bin(const double* x, const double* y, const double* z, std::size_t n, double min_cell_m);
+  // Bins the particles; the cell width is at least min_cell_m. A periodic
+  // axis must hold at least 3 cells: throws std::invalid_argument otherwise.
+  void bin(const double* x, const double* y, const double* z, std::size_t n, double min_cell_m,
+           const Periodic& periodic = {});
 
   // Order that sorts particles by cell (stable, so equal cells keep their
   // relative order): for cache locality of the force loops.
@@ -43,7 +51,8 @@ public:
 
 private:
   double lo_[3] = {0, 0, 0};
-  double cell_m_ = 1;
+  double cell_m_[3] = {1, 1, 1};  // per axis (a periodic axis divides its period evenly)
+  Periodic periodic_;
   long dims_[3] = {1, 1, 1};
   std::vector<std::uint32_t> cell_of_;     // per particle
   std::vector<std::uint32_t> cell_start_;  // CSR over cells

@@ -36,6 +36,10 @@ namespace {
 constexpr std::size_t kPairBlockParticles = 256;  // fixed block size: the sums are thread-count independent
 constexpr std::uint32_t kBatch = 64;              // touching pairs per batch
 
+k::Vec3 periodic_unit(const Periodic& p) {
+  return {p.axis == 0 ? 1.0 : 0.0, p.axis == 1 ? 1.0 : 0.0, p.axis == 2 ? 1.0 : 0.0};
+}
+
 // One batch's inputs and results, one array per quantity so that pass 2
 // reads and writes them as vectors.
 struct Batch {
@@ -49,18 +53,21 @@ struct Batch {
   double li[kBatch], lj[kBatch];                 // lever arms
   double el_n[kBatch], el_t[kBatch], el_r[kBatch];
   double di_n[kBatch], di_t[kBatch], di_f[kBatch], di_r[kBatch], w_st[kBatch];
+  double shift[kBatch];  // periodic: j's image is j + shift along the periodic axis
 };
 
 struct ParticleArrays {  // read-only in this pass
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *rad, *mass;
   const int* species;
+  k::Vec3 periodic_axis;  // unit along the periodic axis (periodic runs only)
 };
 
-// Pass 2. __restrict throughout: without it the compiler must assume that
+// Pass 2 (kPeriodic: j's nearest image, shifted by the batch's shift along
+// the periodic axis). __restrict throughout: without it the compiler must assume that
 // the batch may overlap the particle arrays and keeps the loop scalar. GCC 12
 // needs it both on the wrappers' parameter and on the local reference here
 // (PairPass.LoopIsVectorised reads the object code for packed square roots).
-template <bool kRolling>
+template <bool kRolling, bool kPeriodic>
 PFW_INLINE void contact_law_loop(const ParticleArrays& p, const MaterialTable& mats, double dt, Batch& bt_ref) {
   Batch& __restrict bt = bt_ref;
   const double *__restrict x = p.x, *__restrict y = p.y, *__restrict z = p.z;
@@ -72,7 +79,8 @@ PFW_INLINE void contact_law_loop(const ParticleArrays& p, const MaterialTable& m
   for (std::uint32_t t = 0; t < n; ++t) {
     const std::uint32_t i = bt.i[t], j = bt.j[t];
     const double ri = rad[i], rj = rad[j];
-    const k::ContactGeom g = k::sphere_sphere({x[i], y[i], z[i]}, ri, {x[j], y[j], z[j]}, rj);
+    const k::Vec3 xj = kPeriodic ? k::Vec3{x[j], y[j], z[j]} + bt.shift[t] * p.periodic_axis : k::Vec3{x[j], y[j], z[j]};
+    const k::ContactGeom g = k::sphere_sphere({x[i], y[i], z[i]}, ri, xj, rj);
     const k::Vec3 w_i{wx[i], wy[i], wz[i]};
     const k::Vec3 w_j{wx[j], wy[j], wz[j]};
     const double li = ri - 0.5 * g.overlap_m, lj = rj - 0.5 * g.overlap_m;  // lever arms
@@ -97,20 +105,20 @@ PFW_INLINE void contact_law_loop(const ParticleArrays& p, const MaterialTable& m
 // The same loop compiled three ways: one contact at a time, with the
 // build's baseline vectors (SSE2 on x86-64: 2 contacts per instruction) and,
 // on x86 CPUs that have them, AVX2 (4). The kernels are inlined into each.
-template <bool kRolling>
+template <bool kRolling, bool kPeriodic>
 __attribute__((optimize("no-tree-loop-vectorize"))) void law_scalar(const ParticleArrays& p, const MaterialTable& mats,
                                                                     double dt, Batch& __restrict bt) {
-  contact_law_loop<kRolling>(p, mats, dt, bt);
+  contact_law_loop<kRolling, kPeriodic>(p, mats, dt, bt);
 }
-template <bool kRolling>
+template <bool kRolling, bool kPeriodic>
 void law_baseline(const ParticleArrays& p, const MaterialTable& mats, double dt, Batch& __restrict bt) {
-  contact_law_loop<kRolling>(p, mats, dt, bt);
+  contact_law_loop<kRolling, kPeriodic>(p, mats, dt, bt);
 }
 #if PFW_HAVE_AVX2_PATH
-template <bool kRolling>
+template <bool kRolling, bool kPeriodic>
 __attribute__((target("avx2"))) void law_avx2(const ParticleArrays& p, const MaterialTable& mats, double dt,
                                               Batch& __restrict bt) {
-  contact_law_loop<kRolling>(p, mats, dt, bt);
+  contact_law_loop<kRolling, kPeriodic>(p, mats, dt, bt);
 }
 #endif
 
@@ -130,18 +138,22 @@ Isa isa_for(ContactLawVectors v) {
   return Isa::baseline;
 }
 
-template <bool kRolling>
+template <bool kRolling, bool kPeriodic>
 LawFn law_for(ContactLawVectors v) {
   switch (isa_for(v)) {
-    case Isa::scalar: return &law_scalar<kRolling>;
-    case Isa::baseline: return &law_baseline<kRolling>;
+    case Isa::scalar: return &law_scalar<kRolling, kPeriodic>;
+    case Isa::baseline: return &law_baseline<kRolling, kPeriodic>;
     case Isa::avx2: break;
   }
 #if PFW_HAVE_AVX2_PATH
-  return &law_avx2<kRolling>;
+  return &law_avx2<kRolling, kPeriodic>;
 #else
-  return &law_baseline<kRolling>;  // not reached: no AVX2 copy, isa_for never says avx2
+  return &law_baseline<kRolling, kPeriodic>;  // not reached: no AVX2 copy, isa_for never says avx2
 #endif
+}
+template <bool kRolling>
+LawFn law_for(ContactLawVectors v, bool periodic) {
+  return periodic ? law_for<kRolling, true>(v) : law_for<kRolling, false>(v);
 }
 }  // namespace
 
@@ -167,7 +179,8 @@ void Simulation::pair_forces() {
   const double dt = p_.step_s;
   const ParticleArrays pa{q.x_m.data(),      q.y_m.data(),      q.z_m.data(),      q.vx_mps.data(),
                           q.vy_mps.data(),   q.vz_mps.data(),   q.wx_radps.data(), q.wy_radps.data(),
-                          q.wz_radps.data(), q.radius_m.data(), q.mass_kg.data(),  q.species.data()};
+                          q.wz_radps.data(), q.radius_m.data(), q.mass_kg.data(),  q.species.data(),
+                          periodic_unit(p_.periodic)};
   // Raw pointers: the loops store into the history and force arrays, and
   // through the vectors the compiler would reload every base pointer after
   // each store.
@@ -180,7 +193,9 @@ void Simulation::pair_forces() {
   PairForce* __restrict jside = jside_.data();
   k::Vec3 *__restrict sum_f = pair_sum_force_.data(), *__restrict sum_t = pair_sum_torque_.data();
   const MaterialTable& mats = mats_;
-  const LawFn law = roll ? law_for<true>(p_.contact_law_vectors) : law_for<false>(p_.contact_law_vectors);
+  const Periodic per = p_.periodic;
+  const LawFn law = roll ? law_for<true>(p_.contact_law_vectors, per.on())
+                         : law_for<false>(p_.contact_law_vectors, per.on());
   pair_balance_.run(nb, n >= kParallelMinParticles, [&](std::size_t b) {
     Batch bt;
     Sums s;
@@ -212,8 +227,14 @@ void Simulation::pair_forces() {
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       for (std::uint32_t kk = first[i]; kk < first[i + 1]; ++kk) {
         const std::uint32_t j = pj[kk];
-        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], rs = ri + rad[j];
-        const double d2 = dx * dx + dy * dy + dz * dz;
+        double d[3] = {xi - x[j], yi - y[j], zi - z[j]};
+        double shift = 0.0;  // periodic: j's nearest image is j + shift along the axis
+        if (per.on()) {
+          shift = per.image(d[per.axis]);
+          d[per.axis] -= shift;
+        }
+        const double rs = ri + rad[j];
+        const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         const bool now = k::spheres_touch(d2, rs);  // the test of k::sphere_sphere
         if (now != static_cast<bool>(touch[kk])) {    // a contact starts or ends
           touch[kk] = now;
@@ -228,6 +249,7 @@ void Simulation::pair_forces() {
         bt.pair[bt.n] = kk;
         bt.i[bt.n] = static_cast<std::uint32_t>(i);
         bt.j[bt.n] = j;
+        bt.shift[bt.n] = shift;
         bt.hist[bt.n] = hist[kk];
         if (roll) bt.roll[bt.n] = roll[kk];
         bt.n += now;

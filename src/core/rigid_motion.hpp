@@ -1,9 +1,10 @@
 #pragma once
 // Rigid motion of a wall: a rotation about an axis of fixed direction, whose
 // axis line may translate. Two ways to move it:
-//   - prescribed: a constant rate about a fixed axis line, the pose computed
-//     from the elapsed angle (Rodrigues' formula), never accumulated step by
-//     step, so it carries no drift over long runs (drums, mills);
+//   - prescribed: a constant rate about a fixed axis line from start_s on (at
+//     rest before it), the pose computed from the elapsed angle (Rodrigues'
+//     formula), never accumulated step by step, so it carries no drift over
+//     long runs (drums, mills);
 //   - driven: the pose (axis point, angle) and its rates are set from outside
 //     every step (the wheel's rim, moved by the rig).
 // The geometry of a wall is kept in its body frame at t = 0 (angle 0, axis
@@ -17,8 +18,10 @@ namespace pfw {
 struct RigidRotation {
   k::Vec3 axis_point0_m;   // the axis point at t = 0 (reference pose)
   k::Vec3 axis{0, 0, 1};   // unit, fixed in space
-  double omega_radps = 0;  // right-handed about axis (the current rate when driven)
+  double omega_radps = 0;  // right-handed about axis, now
   bool driven = false;
+  // Prescribed: the rate, rad/s, from start_s on (omega_radps is 0 before).
+  double rate_radps = 0, start_s = 0;
   // Current pose and rate of the axis point.
   k::Vec3 axis_point_m;
   double angle_rad = 0;
@@ -29,7 +32,9 @@ struct RigidRotation {
   void advance_to(double t_s) {
     if (driven) return;
     axis_point_m = axis_point0_m;
-    angle_rad = omega_radps * t_s;
+    const bool turning = t_s >= start_s;
+    omega_radps = turning ? rate_radps : 0.0;
+    angle_rad = turning ? rate_radps * (t_s - start_s) : 0.0;
   }
   // Driven motion: the pose of this step.
   void set_pose(k::Vec3 axis_point, double angle, k::Vec3 velocity, double omega) {
@@ -48,7 +53,8 @@ struct RigidRotation {
   // Velocity of the wall's material point at p (lab frame).
   k::Vec3 velocity_at(k::Vec3 p) const { return velocity_mps + omega_radps * k::cross(axis, p - axis_point_m); }
   k::Vec3 angular_velocity() const { return omega_radps * axis; }
-  bool moves() const { return driven || omega_radps != 0.0; }
+  // Whether it ever moves (a wall that starts later counts).
+  bool moves() const { return driven || rate_radps != 0.0; }
 };
 
 }  // namespace pfw

@@ -17,11 +17,33 @@ k::Vec3 v3(const Vec3Array& a) { return {a[0], a[1], a[2]}; }
 
 }  // namespace
 
+const WallConfig* first_cylinder(const SceneConfig& cfg) {
+  for (const WallConfig& w : cfg.walls)
+    if (w.kind == WallKind::cylinder) return &w;
+  return nullptr;
+}
+
+void give_solid_body_rotation(Particles& p, const WallMotionConfig& motion) {
+  const k::Vec3 ax = (1.0 / k::norm(v3(motion.axis))) * v3(motion.axis);
+  const double omega = units::rpm_to_radps(motion.rpm);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const k::Vec3 v = omega * k::cross(ax, k::Vec3{p.x_m[i], p.y_m[i], p.z_m[i]} - v3(motion.axis_point_m));
+    p.vx_mps[i] = v.x; p.vy_mps[i] = v.y; p.vz_mps[i] = v.z;
+    p.wx_radps[i] = omega * ax.x; p.wy_radps[i] = omega * ax.y; p.wz_radps[i] = omega * ax.z;
+  }
+}
+
+Periodic periodic_of(const SceneConfig& cfg) {
+  Periodic p;
+  p.axis = cfg.periodic.index();
+  p.min_m = cfg.periodic.min_m;
+  p.length_m = cfg.periodic.max_m - cfg.periodic.min_m;
+  return p;
+}
+
 Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
   const ParticlesConfig& pc = cfg.particles;
-  const WallConfig* cyl = nullptr;
-  for (const WallConfig& w : cfg.walls)
-    if (w.kind == WallKind::cylinder) { cyl = &w; break; }
+  const WallConfig* cyl = first_cylinder(cfg);
   if (!cyl)
     throw InputError(cfg.source_file, "particles.fill", "lattice", "a lattice fill needs a cylinder wall to fill");
   const double r = pc.radius_m;
@@ -39,8 +61,31 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
   const double rmax = cyl->radius_m - r - margin - pc.lattice_jitter_m;
   const double half = cyl->length_m > 0.0 ? 0.5 * cyl->length_m - r - margin - pc.lattice_jitter_m : 0.0;
   const long nxy = static_cast<long>(rmax / a) + 1;
-  const long nz = cyl->length_m > 0.0 ? static_cast<long>(2.0 * half / a) + 1 : 1;
-  const double z0 = -static_cast<double>(nz - 1) * a / 2.0;
+  long nz = cyl->length_m > 0.0 ? static_cast<long>(2.0 * half / a) + 1 : 1;
+  double z0 = -static_cast<double>(nz - 1) * a / 2.0, az = a;
+  // Periodic along the cylinder's axis (the loader allows no other): layers
+  // spread evenly over the period, at least a apart across its faces too.
+  const Periodic per = periodic_of(cfg);
+  if (per.on()) {
+    nz = std::max(1L, static_cast<long>(per.length_m / a));
+    const double c0_a = cfg.walls.empty() ? 0.0 : cyl->point_m[static_cast<std::size_t>(per.axis)];
+    const double u_a = per.axis == 0 ? u.x : per.axis == 1 ? u.y : u.z;  // +-1
+    az = per.length_m / static_cast<double>(nz) / u_a;
+    z0 = (per.min_m - c0_a) / u_a + 0.5 * az;
+  }
+  // Cylinders facing outward (an inner rim): no site within reach of them.
+  struct Core { k::Vec3 point, axis; double min_rho; };
+  std::vector<Core> cores;
+  for (const WallConfig& w : cfg.walls)
+    if (w.kind == WallKind::cylinder && w.facing == CylinderFacing::outward)
+      cores.push_back({v3(w.point_m), (1.0 / k::norm(v3(w.axis))) * v3(w.axis), w.radius_m + r + margin + pc.lattice_jitter_m});
+  const auto clear_of_cores = [&](k::Vec3 x) {
+    for (const Core& c : cores) {
+      const k::Vec3 rel = x - c.point;
+      if (k::norm(rel - k::dot(rel, c.axis) * c.axis) < c.min_rho) return false;
+    }
+    return true;
+  };
   const k::Vec3 g = v3(cfg.gravity_mps2);
   const k::Vec3 down = k::norm(g) > 0.0 ? (1.0 / k::norm(g)) * g : -1.0 * e2;
   struct Site { double height; long key; k::Vec3 x; };
@@ -50,7 +95,8 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
       const double s1 = static_cast<double>(i) * a, s2 = static_cast<double>(j) * a;
       if (s1 * s1 + s2 * s2 > rmax * rmax) continue;
       for (long kz = 0; kz < nz; ++kz) {
-        const k::Vec3 x = c0 + s1 * e1 + s2 * e2 + (z0 + static_cast<double>(kz) * a) * u;
+        const k::Vec3 x = c0 + s1 * e1 + s2 * e2 + (z0 + static_cast<double>(kz) * az) * u;
+        if (!clear_of_cores(x)) continue;
         sites.push_back({-k::dot(x - c0, down), (i * 100003 + j) * 100003 + kz, x});
       }
     }
@@ -68,9 +114,6 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
   p.resize(n);
   SplitMix64 rng{cfg.time.seed};
   const double jit = pc.lattice_jitter_m;
-  // Solid-body rotation with the cylinder's motion, if asked.
-  const k::Vec3 ax = (1.0 / k::norm(v3(cyl->motion.axis))) * v3(cyl->motion.axis);
-  const double omega = units::rpm_to_radps(cyl->motion.rpm);
   for (std::size_t i = 0; i < n; ++i) {
     k::Vec3 x = sites[i].x;
     if (jit > 0.0) x += k::Vec3{rng.uniform(-jit, jit), rng.uniform(-jit, jit), rng.uniform(-jit, jit)};
@@ -79,12 +122,10 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
     p.radius_m[i] = r;
     p.x_m[i] = x.x; p.y_m[i] = x.y; p.z_m[i] = x.z;
     set_sphere_mass(p, i, density);
-    if (pc.initial_solid_body_rotation) {
-      const k::Vec3 v = omega * k::cross(ax, x - v3(cyl->motion.axis_point_m));
-      p.vx_mps[i] = v.x; p.vy_mps[i] = v.y; p.vz_mps[i] = v.z;
-      p.wx_radps[i] = omega * ax.x; p.wy_radps[i] = omega * ax.y; p.wz_radps[i] = omega * ax.z;
-    }
   }
+  // Solid-body rotation with the cylinder's motion, if asked and if it turns
+  // from the start (a later start gives it then: run/scene_run.cpp).
+  if (pc.initial_solid_body_rotation && cyl->motion.start_s == 0.0) give_solid_body_rotation(p, cyl->motion);
   return p;
 }
 
@@ -123,6 +164,17 @@ BuiltScene build_scene(const SceneConfig& cfg, const std::vector<TriangleMesh>& 
   sp.sort_every_builds = cfg.neighbour.sort_every_builds;
   sp.adaptive_skin = cfg.neighbour.adaptive_skin;
   sp.gravity_mps2 = v3(cfg.gravity_mps2);
+  sp.periodic = periodic_of(cfg);
+  if (sp.periodic.on()) {
+    double rmax = 0.0;
+    for (double r : parts.radius_m) rmax = std::max(rmax, r);
+    const double cell_m = 2.0 * rmax + sp.skin_m;
+    if (sp.periodic.length_m < 3.0 * cell_m)
+      throw InputError(cfg.source_file, "periodic.max_m", std::to_string(cfg.periodic.max_m),
+                       "the period max_m - min_m = " + std::to_string(sp.periodic.length_m) +
+                           " m must hold 3 neighbour cells of 2 radius + skin: at least " +
+                           std::to_string(3.0 * cell_m) + " m");
+  }
   out.sim = std::make_unique<Simulation>(std::move(parts), make_walls(cfg, meshes, names), std::move(mats), sp);
   return out;
 }

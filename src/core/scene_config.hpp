@@ -50,11 +50,13 @@ struct ContactConfig {
 // Prescribed rigid motion of a wall: rotation at a constant rate about an axis.
 struct WallMotionConfig {
   double rpm = 0.0;                       // positive: right-handed about axis
+  double start_s = 0.0;                   // at rest before this time, s (then at rpm at once)
   Vec3Array axis_point_m{0.0, 0.0, 0.0};
   Vec3Array axis{0.0, 0.0, 1.0};          // normalised by the loader
 };
 
 enum class WallKind { plane, disc, cylinder, mesh };
+enum class CylinderFacing { inward, outward };
 
 struct WallConfig {
   std::string name;
@@ -64,11 +66,13 @@ struct WallConfig {
   Vec3Array point_m{0.0, 0.0, 0.0};
   Vec3Array normal{0.0, 1.0, 0.0};
   double disc_radius_m = 0.0;             // disc only: the plane limited to this radius
-  // cylinder: particles inside, axis through point_m along axis, length along
-  // the axis centred on point_m (length_m = 0: infinite).
+  // cylinder: axis through point_m along axis, length along the axis centred
+  // on point_m (length_m = 0: infinite); the particles inside it, or outside
+  // it with facing outward.
   Vec3Array axis{0.0, 0.0, 1.0};
   double radius_m = 0.0;
   double length_m = 0.0;
+  CylinderFacing facing = CylinderFacing::inward;  // cylinder: particles inside (a drum) or outside (a drum's inner rim)
   // mesh: an ASCII or binary STL file (path relative to the config file),
   // scaled by mesh_scale (e.g. 0.001 for a file in mm).
   std::string mesh_file;
@@ -118,6 +122,30 @@ struct OutputConfig {
   // A checkpoint (OUT/checkpoint.pfwstate, `pfwheel run --resume OUT`) every
   // this much simulated time, s, and at SIGINT/SIGTERM; 0: at the signals only.
   double checkpoint_every_s = 0.25;
+  // Snapshots gzip-compressed (level 4 after the shuffle filter): about half
+  // the file for a few per cent more write time (docs/output_format.md).
+  bool compress_snapshots = true;
+};
+
+// Periodic boundaries along one coordinate axis (as LAMMPS's and LIGGGHTS's
+// periodic box): a particle leaving the slab [min_m, max_m) comes back on
+// its other side, and particles near the two faces touch across them.
+enum class PeriodicAxis { none, x, y, z };
+struct PeriodicConfig {
+  PeriodicAxis axis = PeriodicAxis::none;
+  double min_m = 0.0, max_m = 0.0;
+  int index() const { return axis == PeriodicAxis::none ? -1 : static_cast<int>(axis) - 1; }
+};
+
+// A scene run's charge measures (core/charge_measures.hpp; issue 14): walls[0]
+// is the vessel (its axis, its rate and its radius, the reference R of
+// omega R); measured over `revolutions` whole revolutions of it, sampled every
+// sample_deg of its turn, starting spin_up_revolutions after its motion starts.
+struct ChargeMeasureConfig {
+  double revolutions = 0.0;          // 0: no charge measures
+  double spin_up_revolutions = 5.0;
+  double sample_deg = 5.0;
+  bool enabled() const { return revolutions > 0.0; }
 };
 
 struct SceneConfig {
@@ -131,6 +159,8 @@ struct SceneConfig {
   std::vector<WallConfig> walls;
   NeighbourConfig neighbour;
   OutputConfig output;
+  PeriodicConfig periodic;
+  ChargeMeasureConfig charge_measures;
 };
 
 }  // namespace pfw

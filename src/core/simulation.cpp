@@ -20,12 +20,14 @@ constexpr std::size_t kWallPrefetchAhead = 8;  // particles
 // Driven walls are compared by their whole current state: the wheel gives
 // the rim and the carcass the same pose, set together every step.
 bool same_motion(const RigidRotation& a, const RigidRotation& b) {
-  if (a.driven != b.driven || a.omega_radps != b.omega_radps) return false;
+  if (a.driven != b.driven) return false;
+  if (!a.driven && (a.rate_radps != b.rate_radps || a.start_s != b.start_s)) return false;
+  if (a.driven && a.omega_radps != b.omega_radps) return false;
   if (a.driven)
     return k::norm2(a.axis - b.axis) == 0.0 && k::norm2(a.axis_point_m - b.axis_point_m) == 0.0 &&
            k::norm2(a.axis_point0_m - b.axis_point0_m) == 0.0 && a.angle_rad == b.angle_rad &&
            k::norm2(a.velocity_mps - b.velocity_mps) == 0.0;
-  if (a.omega_radps == 0.0) return true;
+  if (a.rate_radps == 0.0) return true;
   // Same axis line: parallel directions and b's point on a's axis.
   const k::Vec3 rel = b.axis_point0_m - a.axis_point0_m;
   return k::norm(k::cross(a.axis, b.axis)) < 1e-12 && k::dot(a.axis, b.axis) > 0.0 &&
@@ -321,9 +323,15 @@ void Simulation::rebuild() {
     if (pair_touch_[k])
       carried.push_back({pairs_.i[k], pairs_.j[k], pair_hist_[k], rolling_ ? pair_roll_[k] : k::RollingHistory{}});
 
-  // 2. Bin; every sort_every_builds builds, re-sort the particles by cell.
+  // 2. Periodic: every particle back into the slab (a translation by whole
+  // periods: no contact, history or energy changes). Bin; every
+  // sort_every_builds builds, re-sort the particles by cell.
+  if (p_.periodic.on()) {
+    std::vector<double>* coord[3] = {&parts_.x_m, &parts_.y_m, &parts_.z_m};
+    for (double& c : *coord[p_.periodic.axis]) c = p_.periodic.wrap(c);
+  }
   const double cell = 2.0 * rmax_m_ + p_.skin_m;
-  grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell);
+  grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell, p_.periodic);
   if (p_.sort_every_builds > 0 && builds_ % p_.sort_every_builds == 0) {
     const std::vector<std::size_t> order = grid_.spatial_order();
     std::vector<std::uint32_t> new_of_old(n);
@@ -348,7 +356,7 @@ void Simulation::rebuild() {
     }
     std::sort(carried.begin(), carried.end(),
               [](const Carried& u, const Carried& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
-    grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell);
+    grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell, p_.periodic);
   }
 
   // 3. New half list, sorted by (i, j), with each particle's half skin.

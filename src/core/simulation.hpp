@@ -28,6 +28,7 @@
 #include "core/diagnostics.hpp"
 #include "core/materials.hpp"
 #include "core/neighbour_grid.hpp"
+#include "core/periodic.hpp"
 #include "core/particles.hpp"
 #include "core/walls.hpp"
 #include "pfw/kernels/contact_law.hpp"
@@ -73,6 +74,7 @@ struct SimulationParams {
   bool adaptive_skin = true;
   ContactLawVectors contact_law_vectors = ContactLawVectors::widest;
   k::Vec3 gravity_mps2;
+  Periodic periodic;  // none by default
 };
 
 class Simulation {

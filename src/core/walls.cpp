@@ -59,7 +59,8 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
     w.motion.axis_point0_m = v3(wc.motion.axis_point_m);
     w.motion.axis_point_m = w.motion.axis_point0_m;
     w.motion.axis = unit(v3(wc.motion.axis));
-    w.motion.omega_radps = units::rpm_to_radps(wc.motion.rpm);
+    w.motion.rate_radps = units::rpm_to_radps(wc.motion.rpm);
+    w.motion.start_s = wc.motion.start_s;
     w.point0_m = v3(wc.point_m);
     switch (wc.kind) {
       case WallKind::plane:
@@ -68,7 +69,7 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
         w.radius_m = wc.disc_radius_m;
         // A plane is unbounded: rotating about anything but its normal, its
         // points would move without bound.
-        if (wc.kind == WallKind::plane && w.motion.omega_radps != 0.0 &&
+        if (wc.kind == WallKind::plane && w.motion.rate_radps != 0.0 &&
             std::fabs(std::fabs(k::dot(w.direction0, w.motion.axis)) - 1.0) > 1e-12)
           throw std::invalid_argument("wall '" + wc.name + "': a rotating unbounded plane must rotate about its normal");
         break;
@@ -76,6 +77,7 @@ std::vector<Wall> make_walls(const SceneConfig& cfg, const std::vector<TriangleM
         w.direction0 = unit(v3(wc.axis));
         w.radius_m = wc.radius_m;
         w.half_length_m = 0.5 * wc.length_m;
+        w.outward = wc.facing == CylinderFacing::outward;
         break;
       case WallKind::mesh: {
         const TriangleMesh& m = meshes.at(mesh_index++);
@@ -204,7 +206,7 @@ int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& can
         break;
       }
       case WallKind::cylinder: {
-        const k::ContactGeom g = k::sphere_cylinder_inside(p, r, w.point_m, w.direction, w.radius_m, w.half_length_m);
+        const k::ContactGeom g = w.cylinder_contact(p, r);
         if (g.overlap_m > 0.0) push(static_cast<int>(wi), 0, g);
         break;
       }

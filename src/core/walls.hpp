@@ -26,6 +26,7 @@ struct Wall {
   // Geometry at t = 0.
   k::Vec3 point0_m, direction0;   // plane/disc: point, normal; cylinder: point, axis
   double radius_m = 0, half_length_m = 0;  // cylinder radius / half length; disc radius
+  bool outward = false;                    // cylinder: particles outside it
   std::vector<k::Vec3> vertices0_m;        // mesh
   std::vector<std::array<int, 3>> triangles;
   // Current pose.
@@ -44,6 +45,11 @@ struct Wall {
   // Velocity of the wall's material point at p on element `element` (a
   // deformable mesh interpolates its vertices' velocities).
   k::Vec3 velocity_at(k::Vec3 p, int element) const;
+  // A cylinder's contact with sphere (p, r): inside or outside it.
+  k::ContactGeom cylinder_contact(k::Vec3 p, double r) const {
+    return outward ? k::sphere_cylinder_outside(p, r, point_m, direction, radius_m, half_length_m)
+                   : k::sphere_cylinder_inside(p, r, point_m, direction, radius_m, half_length_m);
+  }
 };
 
 // Barycentric coordinates of p (a point on or near triangle abc) projected
@@ -91,8 +97,7 @@ inline bool may_touch_a_wall(const std::vector<Wall>& walls, const MeshCandidate
         if (k::sphere_disc(p, r, w.point_m, w.direction, w.radius_m).overlap_m > 0.0) return true;
         break;
       case WallKind::cylinder:
-        if (k::sphere_cylinder_inside(p, r, w.point_m, w.direction, w.radius_m, w.half_length_m).overlap_m > 0.0)
-          return true;
+        if (w.cylinder_contact(p, r).overlap_m > 0.0) return true;
         break;
       case WallKind::mesh:
         if (!cand.start.empty() && cand.start[i + 1] > cand.start[i]) return true;

@@ -1,6 +1,7 @@
 #include "io/config_load.hpp"
 
 #include <charconv>
+#include <cmath>
 
 #include <fstream>
 #include <regex>
@@ -21,6 +22,10 @@ namespace {
 // Enum spellings: one table each, used by the schema and by to_string.
 const std::vector<std::pair<std::string, WallKind>> kWallKinds{
     {"plane", WallKind::plane}, {"disc", WallKind::disc}, {"cylinder", WallKind::cylinder}, {"mesh", WallKind::mesh}};
+const std::vector<std::pair<std::string, CylinderFacing>> kFacings{{"inward", CylinderFacing::inward},
+                                                                   {"outward", CylinderFacing::outward}};
+const std::vector<std::pair<std::string, PeriodicAxis>> kPeriodicAxes{
+    {"none", PeriodicAxis::none}, {"x", PeriodicAxis::x}, {"y", PeriodicAxis::y}, {"z", PeriodicAxis::z}};
 const std::vector<std::pair<std::string, FillKind>> kFillKinds{{"lattice", FillKind::lattice},
                                                                {"lammps_data", FillKind::lammps_data}};
 const std::vector<std::pair<std::string, NormalDampingModel>> kDampingModels{
@@ -55,6 +60,67 @@ struct MaterialNames {
   }
 };
 
+std::string vec_text(const Vec3Array& v) {
+  return "[" + schema::format_number(v[0]) + ", " + schema::format_number(v[1]) + ", " + schema::format_number(v[2]) + "]";
+}
+// Whether direction v (any length) lies along coordinate axis a.
+bool along_axis(const Vec3Array& v, int a) {
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return n > 0.0 && std::fabs(v[static_cast<std::size_t>(a)]) / n > 1.0 - 1e-12;
+}
+
+// A periodic scene must be the same all along its axis: otherwise a sphere
+// wrapped across the period would meet another world (or jump in energy).
+void check_periodic(const SceneConfig& s, const schema::Context& ctx) {
+  const int a = s.periodic.index();
+  if (a < 0) return;
+  const std::string axis = std::string(1, "xyz"[a]);
+  if (!(s.periodic.max_m > s.periodic.min_m))
+    ctx.fail("periodic.max_m", schema::format_number(s.periodic.max_m),
+             "must exceed periodic.min_m = " + schema::format_number(s.periodic.min_m));
+  if (s.gravity_mps2[static_cast<std::size_t>(a)] != 0.0)
+    ctx.fail("gravity_mps2", vec_text(s.gravity_mps2),
+             "must have no component along the periodic axis " + axis +
+                 " (a sphere wrapped across the period would jump in potential energy)");
+  const std::string same = "a periodic scene takes only walls that are the same all along its axis " + axis +
+                           " (planes parallel to it, cylinders along it with length_m 0)";
+  for (std::size_t i = 0; i < s.walls.size(); ++i) {
+    const WallConfig& w = s.walls[i];
+    const std::string path = "walls[" + std::to_string(i) + "]";
+    switch (w.kind) {
+      case WallKind::mesh:
+      case WallKind::disc: ctx.fail(path + ".kind", to_string(w.kind), same); break;
+      case WallKind::plane:
+        if (w.normal[static_cast<std::size_t>(a)] != 0.0) ctx.fail(path + ".normal", vec_text(w.normal), same);
+        break;
+      case WallKind::cylinder:
+        if (!along_axis(w.axis, a)) ctx.fail(path + ".axis", vec_text(w.axis), same);
+        if (w.length_m != 0.0) ctx.fail(path + ".length_m", schema::format_number(w.length_m), same);
+        break;
+    }
+    if (w.motion.rpm != 0.0 && !along_axis(w.motion.axis, a))
+      ctx.fail(path + ".motion.axis", vec_text(w.motion.axis),
+               "a wall of a periodic scene turns about an axis along the periodic axis " + axis);
+  }
+}
+
+// walls[0] is the vessel whose charge is measured; the run must last the window.
+void check_charge_measures(const SceneConfig& s, const schema::Context& ctx) {
+  const ChargeMeasureConfig& c = s.charge_measures;
+  if (!c.enabled()) return;
+  if (s.walls.empty() || s.walls[0].kind != WallKind::cylinder || s.walls[0].facing != CylinderFacing::inward)
+    ctx.fail("charge_measures.revolutions", schema::format_number(c.revolutions),
+             "needs walls[0] to be the vessel: a cylinder with the charge inside it");
+  const WallConfig& v = s.walls[0];
+  if (v.motion.rpm == 0.0)
+    ctx.fail("walls[0].motion.rpm", "0", "the vessel whose charge is measured (charge_measures) must turn");
+  const double end_s = v.motion.start_s + (c.spin_up_revolutions + c.revolutions) * 60.0 / std::fabs(v.motion.rpm);
+  if (s.time.duration_s < end_s * (1.0 - 1e-9))
+    ctx.fail("time.duration_s", schema::format_number(s.time.duration_s),
+             "must cover the charge window: walls[0].motion.start_s + (charge_measures.spin_up_revolutions + "
+             "revolutions) revolutions at walls[0].motion.rpm = " + schema::format_number(end_s) + " s");
+}
+
 // Rules that span keys or sections, run once the whole scene is read.
 void check_scene(SceneConfig& s, const schema::Context& ctx, const std::string&) {
   const MaterialNames materials(s.materials, ctx);
@@ -79,6 +145,8 @@ void check_scene(SceneConfig& s, const schema::Context& ctx, const std::string&)
     ctx.fail("particles.fill", "lattice", "needs a cylinder wall to fill (walls has none)");
   if (s.particles.initial_solid_body_rotation && !has_cylinder)
     ctx.fail("particles.initial_solid_body_rotation", "true", "needs a cylinder wall whose motion to follow");
+  check_periodic(s, ctx);
+  check_charge_measures(s, ctx);
 }
 
 // The whole schema, built once. Every key of the config is one row below.
@@ -91,6 +159,8 @@ struct SceneSchema {
   Section<WallConfig> wall;
   Section<NeighbourConfig> neighbour;
   Section<OutputConfig> output;
+  Section<PeriodicConfig> periodic;
+  Section<ChargeMeasureConfig> charge;
   Section<SceneConfig> scene;
 
   SceneSchema() {
@@ -147,7 +217,9 @@ struct SceneSchema {
     motion.number("rpm", &WallMotionConfig::rpm, Need::optional, schema::any(),
                   "rotation rate, rev/min; positive is right-handed about axis")
         .vec3("axis_point_m", &WallMotionConfig::axis_point_m, Need::optional, VecKind::any, "a point on the axis, m")
-        .vec3("axis", &WallMotionConfig::axis, Need::optional, VecKind::direction, "rotation axis");
+        .vec3("axis", &WallMotionConfig::axis, Need::optional, VecKind::direction, "rotation axis")
+        .number("start_s", &WallMotionConfig::start_s, Need::optional, ge(0),
+                "at rest before this time, s, then at rpm at once (a bed settled in a drum at rest, then started)");
 
     // kind is required although WallKind has a default: the kind decides which
     // keys apply, and a wall silently taken as a plane would be a trap.
@@ -165,8 +237,11 @@ struct SceneSchema {
         .when({"disc"}, {"disc"})
         .vec3("axis", &WallConfig::axis, Need::optional, VecKind::direction, "cylinder axis")
         .when({"cylinder"})
-        .number("radius_m", &WallConfig::radius_m, Need::optional, gt(0), "inner radius, m (particles inside)")
+        .number("radius_m", &WallConfig::radius_m, Need::optional, gt(0), "radius, m")
         .when({"cylinder"}, {"cylinder"})
+        .choice("facing", &WallConfig::facing, Need::optional, kFacings,
+                "inward: the particles inside it (a drum); outward: outside it (a drum's inner rim, a shaft)")
+        .when({"cylinder"})
         .number("length_m", &WallConfig::length_m, Need::optional, ge(0),
                 "length along the axis centred on point_m, m; 0: infinite")
         .when({"cylinder"})
@@ -191,7 +266,22 @@ struct SceneSchema {
                  "particle states every this many steps; 0: first and last only")
         .number("checkpoint_every_s", &OutputConfig::checkpoint_every_s, Need::optional, ge(0),
                 "a checkpoint (OUT/checkpoint.pfwstate, for `pfwheel run --resume OUT`) every this much simulated "
-                "time, s, and at SIGINT/SIGTERM; 0: at the signals only");
+                "time, s, and at SIGINT/SIGTERM; 0: at the signals only")
+        .boolean("compress_snapshots", &OutputConfig::compress_snapshots,
+                 "gzip the snapshot datasets (level 4 after the shuffle filter; every HDF5 reader undoes it); false: "
+                 "raw, a larger file written a little faster");
+
+    periodic.choice("axis", &PeriodicConfig::axis, Need::optional, kPeriodicAxes,
+                    "the coordinate axis along which the scene repeats (none: no periodic boundaries)")
+        .number("min_m", &PeriodicConfig::min_m, Need::optional, schema::any(), "the slab's low face, m")
+        .number("max_m", &PeriodicConfig::max_m, Need::optional, schema::any(),
+                "the slab's high face, m (period max_m - min_m: at least 3 (2 radius + skin))");
+    charge.number("revolutions", &ChargeMeasureConfig::revolutions, Need::optional, ge(0),
+                  "measure the charge over this many revolutions of walls[0] (0: not measured)")
+        .number("spin_up_revolutions", &ChargeMeasureConfig::spin_up_revolutions, Need::optional, ge(0),
+                "revolutions of walls[0] after its motion.start_s before the window opens")
+        .number("sample_deg", &ChargeMeasureConfig::sample_deg, Need::optional, schema::open_closed(0, 90),
+                "one sample every this many degrees of walls[0]'s turn");
 
     scene.section("time", &SceneConfig::time, Need::required, time, "time span and step")
         .vec3("gravity_mps2", &SceneConfig::gravity_mps2, Need::optional, VecKind::any, "gravity, m/s^2")
@@ -201,6 +291,10 @@ struct SceneSchema {
         .list("walls", &SceneConfig::walls, 0, wall, "walls, in order (wall loads are reported in this order)")
         .section("neighbour", &SceneConfig::neighbour, Need::optional, neighbour, "neighbour search")
         .section("output", &SceneConfig::output, Need::optional, output, "what the run writes and how often")
+        .section("periodic", &SceneConfig::periodic, Need::optional, periodic,
+                 "periodic boundaries along one coordinate axis (default: none)")
+        .section("charge_measures", &SceneConfig::charge_measures, Need::optional, charge,
+                 "the charge's state over whole revolutions of walls[0] (summary.json charge)")
         .check(check_scene);
   }
 };

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <numeric>
@@ -230,6 +231,21 @@ std::string xdmf_text(const std::vector<SnapshotInfo>& snaps, const std::vector<
 
 }  // namespace
 
+namespace {
+// Adds the wall time of its scope to `total_s`.
+class ScopeTimer {
+public:
+  explicit ScopeTimer(double& total_s) : total_s_(total_s), t0_(std::chrono::steady_clock::now()) {}
+  ~ScopeTimer() { total_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  ScopeTimer(const ScopeTimer&) = delete;
+  ScopeTimer& operator=(const ScopeTimer&) = delete;
+
+private:
+  double& total_s_;
+  std::chrono::steady_clock::time_point t0_;
+};
+}  // namespace
+
 struct RunWriter::Impl {
   std::filesystem::path out_dir, partial, final_h5;
   RunInfo info;
@@ -259,6 +275,9 @@ struct RunWriter::Impl {
   std::vector<MeshLayout> meshes;
   bool existing = false;                 // resumed: the file and its datasets exist
   std::vector<hsize_t> resumed_table_rows;  // per table, from the checkpoint
+  // Wall time spent writing (this session's: a resumed run counts from its
+  // resume), s, for summary.json's output_seconds.
+  double snapshot_write_s = 0, series_write_s = 0;
 
   void open_layout();
   std::vector<Series*> all_series();
@@ -382,6 +401,7 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   attr_int64(root, "particles", info.particles);
   attr_strings(root, "wall_names", info.wall_names);
   attr_string(root, "command_line", info.command_line);
+  attr_string(root, "snapshot_compression", info.compress_snapshots ? "gzip level 4 after shuffle" : "none");
   attr_string(root, "status", "running");
   m.open_layout();
 }
@@ -432,6 +452,7 @@ const std::filesystem::path& RunWriter::out_dir() const { return impl_->out_dir;
 
 void RunWriter::append_series(const SeriesSample& s) {
   Impl& m = *impl_;
+  const ScopeTimer timer(m.series_write_s);
   if (m.finished) throw std::logic_error("RunWriter::append_series after finish");
   if (s.wall_loads.size() != m.info.wall_names.size())
     throw std::invalid_argument("RunWriter::append_series: " + std::to_string(s.wall_loads.size()) +
@@ -475,6 +496,7 @@ int RunWriter::add_table(const std::string& group_name, const std::vector<Column
 }
 
 void RunWriter::append_row(int table, const std::vector<double>& values) {
+  const ScopeTimer timer(impl_->series_write_s);
   Impl& m = *impl_;
   if (m.finished) throw std::logic_error("RunWriter::append_row after finish");
   Impl::Table& t = m.tables.at(static_cast<std::size_t>(table));
@@ -528,14 +550,14 @@ void RunWriter::write_meshes(std::int64_t snapshot_group, const std::vector<Mesh
     }
     Handle mg = group(sg.get(), f.name);
     write_dataset(mg.get(), "position_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.vertices_m.data(),
-                  static_cast<hsize_t>(l.vertices), 3, true);
+                  static_cast<hsize_t>(l.vertices), 3, m.info.compress_snapshots);
     set_units(mg.get(), "position_m");
     for (const auto& [name, values] : f.cell_values) {
       if (static_cast<std::int64_t>(values.size()) != l.cells)
         throw std::invalid_argument("RunWriter: mesh " + f.name + " value " + name + " has " +
                                     std::to_string(values.size()) + " values for " + std::to_string(l.cells) + " cells");
       write_dataset(mg.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), static_cast<hsize_t>(l.cells), 0,
-                    true);
+                    m.info.compress_snapshots);
       set_units(mg.get(), name);
       l.cell_values.push_back(name);
     }
@@ -547,6 +569,7 @@ void RunWriter::write_meshes(std::int64_t snapshot_group, const std::vector<Mesh
 void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles& p,
                                const std::vector<MeshFrame>& meshes) {
   Impl& m = *impl_;
+  const ScopeTimer timer(m.snapshot_write_s);
   if (m.finished) throw std::logic_error("RunWriter::write_snapshot after finish");
   const std::size_t n = p.size();
   // The core keeps particles in a spatially sorted order; outputs are by id.
@@ -567,7 +590,7 @@ void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles
   Handle g = group(m.snapshots_group.get(), name);
   const hsize_t hn = n;
   const auto put = [&](const char* ds, hid_t file_type, hid_t mem_type, const void* data, hsize_t cols) {
-    write_dataset(g.get(), ds, file_type, mem_type, data, hn, cols, /*compressed=*/true);
+    write_dataset(g.get(), ds, file_type, mem_type, data, hn, cols, m.info.compress_snapshots);
     set_units(g.get(), ds);
   };
   put("id", H5T_STD_I64LE, H5T_NATIVE_INT64, id.data(), 0);
@@ -646,6 +669,9 @@ void RunWriter::finish(const RunSummary& s) {
   j["config_file"] = m.config_file;
   j["series_rows"] = m.rows;
   j["snapshots"] = m.snapshots.size();
+  j["snapshot_compression"] = m.info.compress_snapshots ? "gzip" : "none";
+  j["output_seconds"] = {{"snapshots_s", m.snapshot_write_s}, {"series_s", m.series_write_s}};
+  j["run_h5_bytes"] = static_cast<std::int64_t>(std::filesystem::file_size(m.final_h5));
   nlohmann::json e = nlohmann::json::object();
   if (m.have_last) {
     for (const auto& f : kEnergyFields) e[f.name] = m.last.energy.*f.member;

@@ -34,6 +34,7 @@ struct RunInfo {
   std::int64_t particles = 0;
   std::vector<std::string> wall_names;  // config order; one /series/walls/<name> group each
   std::string command_line;
+  bool compress_snapshots = true;     // OutputConfig::compress_snapshots
 };
 
 struct RunSummary {

@@ -8,6 +8,7 @@
 #include "common/units.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
+#include "run/charge_report.hpp"
 #include "run/run_loop.hpp"
 #include "run/timing_report.hpp"
 
@@ -305,37 +306,10 @@ DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) 
 
 DropRun::~DropRun() = default;
 
-nlohmann::json charge_json(const ChargeResult& c, const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg) {
-  const double g = cfg.gravity_magnitude_mps2();
-  const double r_m = cfg.carcass.outer_radius_m;
-  const double w = std::fabs(c.mean_omega_radps);
-  const auto finite_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  // Unsteady: the charge's centre moved by more than a tenth of its offset
-  // and more than half a sphere radius between the window's halves.
-  const double drift_limit_mm = std::max(0.1 * c.com_offset_mm, 0.5e3 * drop.model().sphere_radius_m);
-  return {{"com_offset_mm", c.com_offset_mm},
-          {"com_drift_mm", finite_or_null(c.com_drift_mm)},
-          {"steady", std::isfinite(c.com_drift_mm) && c.com_drift_mm <= drift_limit_mm},
-          {"steady_drift_limit_mm", drift_limit_mm},
-          {"granular_temperature_mps", c.granular_temperature_mps},
-          {"granular_temperature_frac", finite_or_null(c.granular_temperature_frac)},
-          {"fraction_near_wall", c.fraction_near_wall},
-          {"fraction_corotating", finite_or_null(c.fraction_corotating)},
-          {"revolutions_measured", c.revolutions_measured},
-          {"window_s", c.window_s},
-          {"window_start_s", c.samples > 0 ? drop.time_s() - c.window_s : 0.0},
-          {"samples", c.samples},
-          {"mean_rpm", units::radps_to_rpm(c.mean_omega_radps)},
-          {"reference_radius_m", r_m},
-          {"froude_number", w * w * r_m / g},
-          {"davis_rpm", units::radps_to_rpm(std::sqrt(g / r_m))},
-          {"near_wall_gap_m", 4.0 * drop.model().sphere_radius_m}};
-}
-
 DropRunResult DropRun::execute() {
   wheel::RollingDrop& drop = *drop_;
   const Simulation& sim = drop.sim();
-  const io::RunInfo info = run_info(sim, drop.model().time_step.rayleigh_time_s, threads_, request_.command_line);
+  const io::RunInfo info = run_info(sim, drop.model().time_step.rayleigh_time_s, threads_, request_.command_line, cfg_.output);
   std::unique_ptr<io::RunWriter> writer_ptr =
       resumed_ ? std::make_unique<io::RunWriter>(io::RunWriter::ResumeTag{}, out_, cfg_.source_file, info,
                                                  resumed_->writer_state)
@@ -392,7 +366,9 @@ DropRunResult DropRun::execute() {
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
   sum.extra["mode"] = io::to_string(cfg_.drop.mode);
   sum.extra["gravity_mps2"] = cfg_.gravity_magnitude_mps2();  // |g|, m/s^2
-  if (cfg_.drop.mode == wheel::TestMode::spin) sum.extra["charge"] = charge_json(charge_.result(), drop, cfg_);
+  if (cfg_.drop.mode == wheel::TestMode::spin) sum.extra["charge"] =
+        charge_json(charge_.result(), ChargeFacts{cfg_.carcass.outer_radius_m, cfg_.gravity_magnitude_mps2(),
+                                                  drop.model().sphere_radius_m, charge_.near_wall_gap_m()});
   if (member_) {
     sum.extra["ensemble"] = {{"spun_up_state", member_->source},
                              {"release_delay_s", member_->release_delay_s},

@@ -72,8 +72,4 @@ private:
   ChargeMeasures charge_;  // spin runs (wheel_test.mode spin)
 };
 
-// A spin run's charge measures as summary.json's `charge` (with the Froude
-// number and Davis' speed of the measured mean speed, and the steadiness flag).
-nlohmann::json charge_json(const ChargeResult& c, const wheel::RollingDrop& drop, const wheel::WheelRunConfig& cfg);
-
 }  // namespace pfw::run

@@ -60,7 +60,8 @@ void Progress::finish() {
   if (active_) { std::printf("\n"); std::fflush(stdout); }
 }
 
-io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line) {
+io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line,
+                     const OutputConfig& output) {
   io::RunInfo info;
   info.code_version = kVersion;
   info.threads = threads;
@@ -69,6 +70,7 @@ io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads,
   info.particles = static_cast<std::int64_t>(sim.particles().size());
   for (const Wall& w : sim.walls()) info.wall_names.push_back(w.name);
   info.command_line = command_line;
+  info.compress_snapshots = output.compress_snapshots;
   return info;
 }
 

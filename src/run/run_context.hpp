@@ -46,7 +46,8 @@ private:
 
 // What every run's output records about itself: code version, threads,
 // step, particles, walls, command line.
-io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line);
+io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line,
+                     const OutputConfig& output);
 
 // The simulation's mesh walls as they stand (a rim, an STL vessel, a
 // carcass), for the snapshots: ParaView shows them beside the spheres.

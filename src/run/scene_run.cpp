@@ -1,11 +1,13 @@
 #include "run/scene_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/input_error.hpp"
 #include "io/config_load.hpp"
 #include "io/lammps_data.hpp"
 #include "io/stl_reader.hpp"
+#include "run/charge_report.hpp"
 #include "run/run_loop.hpp"
 #include "run/timing_report.hpp"
 
@@ -28,11 +30,36 @@ LoadedScene load_scene(const std::string& config_file, const std::vector<std::st
 
 namespace {
 
-// The scene stepped for time.duration_s.
+// The scene stepped for time.duration_s. A vessel whose motion starts later
+// (walls[i].motion.start_s) starts its charge in rigid rotation with it when
+// particles.initial_solid_body_rotation asks; with charge_measures the
+// charge is sampled over whole revolutions of walls[0].
 class SceneSteps : public SteppedRun {
 public:
-  SceneSteps(Simulation& sim, std::int64_t total_steps) : sim_(sim), total_steps_(total_steps) {}
-  void step() override { sim_.step(); }
+  SceneSteps(Simulation& sim, const SceneConfig& cfg, std::int64_t total_steps, ChargeMeasures& charge)
+      : sim_(sim), cfg_(cfg), total_steps_(total_steps), charge_(charge) {
+    const WallConfig* cyl = first_cylinder(cfg);
+    if (cfg.particles.initial_solid_body_rotation && cyl && cyl->motion.start_s > 0.0) {
+      start_motion_ = &cyl->motion;
+      // The first step whose time has the vessel turning (RigidRotation::advance_to).
+      start_step_ = static_cast<std::int64_t>(std::ceil(cyl->motion.start_s / sim.step_s() - 1e-9));
+    }
+    if (cfg.charge_measures.enabled()) {
+      const WallMotionConfig& m = cfg.walls.at(0).motion;
+      const double rev_s = 60.0 / std::fabs(m.rpm);
+      window_open_s_ = m.start_s + cfg.charge_measures.spin_up_revolutions * rev_s;
+      window_s_ = cfg.charge_measures.revolutions * rev_s;
+      sample_every_s_ = rev_s * cfg.charge_measures.sample_deg / 360.0;
+    }
+  }
+  void step() override {
+    // The time of the state before the step is steps_done() * step_s: a
+    // function of the step count, so a resumed run starts where the whole one did.
+    if (start_motion_ && sim_.steps_done() == start_step_)
+      give_solid_body_rotation(sim_.mutable_particles(), *start_motion_);
+    sim_.step();
+    if (cfg_.charge_measures.enabled() && sim_.time_s() >= window_open_s_ - 1e-12 && !window_done()) sample_charge();
+  }
   bool finished() const override { return sim_.steps_done() >= total_steps_; }
   std::int64_t steps_done() const override { return sim_.steps_done(); }
   double time_s() const override { return sim_.time_s(); }
@@ -41,12 +68,41 @@ public:
   void write_snapshot(io::RunWriter& w) override {
     w.write_snapshot(sim_.steps_done(), sim_.time_s(), sim_.particles(), mesh_wall_frames(sim_));
   }
-  void save_state(state::Writer& w) const override { w.object("dem", sim_); }
+  void save_state(state::Writer& w) const override { state_fields(w, sim_, cfg_, charge_); }
+  template <class Archive, class Sim, class Charge>
+  static void state_fields(Archive& ar, Sim& sim, const SceneConfig& cfg, Charge& charge) {
+    ar.object("dem", sim);
+    if (cfg.charge_measures.enabled()) ar.object("charge", charge);
+  }
   std::string instability() const override { return sim_.instability(); }
 
 private:
+  bool window_done() const { return charge_.started() && charge_.window_s() >= window_s_ - 1e-9; }
+  // A sample every sample_every_s_ from the window's first (the times follow
+  // from the state, as in a spin run of the wheel).
+  void sample_charge() {
+    const double t = sim_.time_s();
+    if (charge_.started() &&
+        t < charge_.first_time_s() + static_cast<double>(charge_.samples()) * sample_every_s_ - 1e-12)
+      return;
+    const Wall& vessel = sim_.walls().at(0);
+    const ChargeAxis axis{vessel.motion.axis_point_m, vessel.motion.axis, vessel.motion.omega_radps};
+    const Particles& p = sim_.particles();
+    charge_.sample(p, axis, t, [&](std::size_t i) {
+      // The sphere's surface to the vessel's cylinder (particles inside it).
+      const k::Vec3 rel = k::Vec3{p.x_m[i], p.y_m[i], p.z_m[i]} - vessel.point_m;
+      const double rho = k::norm(rel - k::dot(rel, vessel.direction) * vessel.direction);
+      return vessel.radius_m - rho - p.radius_m[i];
+    });
+  }
+
   Simulation& sim_;
+  const SceneConfig& cfg_;
   std::int64_t total_steps_;
+  ChargeMeasures& charge_;
+  const WallMotionConfig* start_motion_ = nullptr;
+  std::int64_t start_step_ = -1;
+  double window_open_s_ = 0, window_s_ = 0, sample_every_s_ = 0;
 };
 
 }  // namespace
@@ -71,7 +127,7 @@ SceneRun::SceneRun(RunRequest request)
     const std::string file = (out_ / io::kCheckpointFileName).string();
     try {
       state::Reader r(resumed_->run_state, file);
-      r.object("dem", *loaded_.scene.sim);
+      SceneSteps::state_fields(r, *loaded_.scene.sim, loaded_.config, charge_);
     } catch (const state::MismatchError& e) {
       throw InputError(file, "", "", std::string("does not fit the run it names: ") + e.what());
     }
@@ -81,16 +137,27 @@ SceneRun::SceneRun(RunRequest request)
       static_cast<std::int64_t>(std::ceil(loaded_.config.time.duration_s / loaded_.scene.sim->step_s() - 1e-9));
 }
 
+namespace {
+// The smallest particle radius of a scene.
+double min_radius_m(const Particles& p) {
+  double r = 1e300;
+  for (double x : p.radius_m) r = std::min(r, x);
+  return p.size() ? r : 0.0;
+}
+}  // namespace
+
 RunResult SceneRun::execute() {
   Simulation& sim = *loaded_.scene.sim;
   const SceneConfig& cfg = loaded_.config;
-  const io::RunInfo info = run_info(sim, loaded_.scene.time_step.rayleigh_time_s, threads_, request_.command_line);
+  const io::RunInfo info = run_info(sim, loaded_.scene.time_step.rayleigh_time_s, threads_, request_.command_line, cfg.output);
   std::unique_ptr<io::RunWriter> writer_ptr =
       resumed_ ? std::make_unique<io::RunWriter>(io::RunWriter::ResumeTag{}, out_, cfg.source_file, info,
                                                  resumed_->writer_state)
                : std::make_unique<io::RunWriter>(out_, cfg, info);
   io::RunWriter& writer = *writer_ptr;
-  SceneSteps steps(sim, total_steps_);
+  if (cfg.charge_measures.enabled() && !resumed_)
+    charge_ = ChargeMeasures(cfg.walls.at(0).radius_m, 4.0 * min_radius_m(sim.particles()));  // 2 diameters
+  SceneSteps steps(sim, cfg, total_steps_, charge_);
   const CheckpointPlan plan{out_ / io::kCheckpointFileName, cfg.output.checkpoint_every_s, "scene", cfg.source_file,
                             cfg.source_text};
   const LoopOutcome loop = run_loop(steps, writer, cfg.output, request_.quiet, plan,
@@ -114,6 +181,16 @@ RunResult SceneRun::execute() {
                {"kinetic_j", e.kinetic_total_j()},
                {"dissipated_j", e.dissipated_total_j()},
                {"stage_seconds", stage_seconds_json(sim.timing())}};
+  if (cfg.periodic.index() >= 0)
+    sum.extra["periodic"] = {{"axis", std::string(1, "xyz"[cfg.periodic.index()])},
+                             {"min_m", cfg.periodic.min_m},
+                             {"max_m", cfg.periodic.max_m}};
+  if (cfg.charge_measures.enabled()) {
+    const Vec3Array& g = cfg.gravity_mps2;
+    sum.extra["charge"] = charge_json(
+        charge_.result(), ChargeFacts{cfg.walls.at(0).radius_m, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]),
+                                      min_radius_m(sim.particles()), charge_.near_wall_gap_m()});
+  }
   writer.finish(sum);
   r.exit_code = loop.interrupted() ? kExitInterrupted
                 : loop.completed() ? kExitOk

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/charge_measures.hpp"
 #include "core/scene.hpp"
 #include "core/scene_config.hpp"
 #include "io/checkpoint.hpp"
@@ -54,6 +55,7 @@ private:
   int threads_ = 0;
   std::filesystem::path out_;
   std::int64_t total_steps_ = 0;
+  ChargeMeasures charge_;  // with charge_measures (restored from a checkpoint when resumed)
 };
 
 }  // namespace pfw::run

@@ -176,3 +176,26 @@ def test_the_instability_guard_stops_a_run_whose_state_breaks_down(tmp_path):
         assert f.attrs["status"] == status
         v = np.abs(f["series/energy/kinetic_translational_j"][:])
         assert np.all(np.isfinite(v))
+
+
+def test_snapshot_compression_on_by_default_and_off_when_asked(tmp_path):
+    # The same short run twice: gzip snapshots by default, raw with
+    # output.compress_snapshots false; the data are the same, the file's
+    # size and the time spent writing are in summary.json.
+    runs = {}
+    for name, extra in (("gz", []), ("raw", ["--set", "output.compress_snapshots=false"])):
+        out = tmp_path / name
+        r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", "1", "--set", "time.duration_s=0.01",
+                 "--set", "output.snapshot_every_steps=50", *extra])
+        assert r.returncode == 0, r.stderr
+        s = json.loads((out / "summary.json").read_text())
+        assert s["run_h5_bytes"] == (out / "run.h5").stat().st_size
+        assert s["output_seconds"]["snapshots_s"] > 0 and s["output_seconds"]["series_s"] > 0
+        with h5py.File(out / "run.h5") as f:
+            ds = f["snapshots"][sorted(f["snapshots"])[-1]]["position_m"]
+            runs[name] = (s, ds.compression, ds[:], f.attrs["snapshot_compression"])
+    assert runs["gz"][1] == "gzip" and runs["gz"][0]["snapshot_compression"] == "gzip"
+    assert runs["raw"][1] is None and runs["raw"][0]["snapshot_compression"] == "none"
+    assert runs["raw"][3] == "none"
+    assert np.array_equal(runs["gz"][2], runs["raw"][2])
+    assert runs["gz"][0]["run_h5_bytes"] < runs["raw"][0]["run_h5_bytes"]

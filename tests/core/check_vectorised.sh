@@ -25,7 +25,10 @@ check() {  # FUNCTION PATTERN WANT(1: present, 0: absent) WHAT
     echo "ok: $1: $4 ($n instructions matching '$2')"
   fi
 }
-check "law_baseline<false>" 'sqrtpd[[:space:]]+%xmm' 1 "packed square roots (2 contacts per instruction)"
-check "law_avx2<false>" 'vsqrtpd[[:space:]]+%ymm' 1 "4-wide square roots"
-check "law_scalar<false>" 'sqrtpd' 0 "no packed square roots (one contact at a time)"
+# <rolling, periodic>: without rolling resistance, open and periodic.
+for periodic in false true; do
+  check "law_baseline<false, $periodic>" 'sqrtpd[[:space:]]+%xmm' 1 "packed square roots (2 contacts per instruction)"
+  check "law_avx2<false, $periodic>" 'vsqrtpd[[:space:]]+%ymm' 1 "4-wide square roots"
+  check "law_scalar<false, $periodic>" 'sqrtpd' 0 "no packed square roots (one contact at a time)"
+done
 exit $fail

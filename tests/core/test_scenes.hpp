@@ -71,6 +71,7 @@ struct SceneSpec {
   int sort_every_builds = 10;
   bool adaptive_skin = true;
   ContactLawVectors vectors = ContactLawVectors::widest;
+  Periodic periodic;        // none by default
 };
 
 inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
@@ -89,6 +90,7 @@ inline std::unique_ptr<Simulation> build(const SceneSpec& s) {
   sp.adaptive_skin = s.adaptive_skin;
   sp.contact_law_vectors = s.vectors;
   sp.gravity_mps2 = s.gravity;
+  sp.periodic = s.periodic;
   return std::make_unique<Simulation>(make_particles(s.spheres, s.mat.density_kg_per_m3),
                                       make_walls(cfg, s.meshes, names), MaterialTable(cfg.materials, cfg.contact), sp);
 }

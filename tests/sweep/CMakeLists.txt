@@ -9,3 +9,8 @@ add_test(NAME cli.critical_speed
          COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_critical_speed.py)
 set_tests_properties(cli.critical_speed PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;sweep;wheel" TIMEOUT 900)
+# The annular drum: periodic boundaries, the inner rim, the charge measures on a scene run.
+add_test(NAME cli.drum_annulus
+         COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_drum_annulus.py)
+set_tests_properties(cli.drum_annulus PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;sweep" TIMEOUT 900)

@@ -52,8 +52,11 @@ def test_a_spin_run_measures_the_charge(tmp_path):
     assert s["release_time_s"] < 0 and not os.path.exists(os.path.join(out, "record.csv"))
     # The keys of issue 14, and more.
     for k in ("com_offset_mm", "granular_temperature_frac", "fraction_near_wall", "fraction_corotating",
-              "revolutions_measured", "com_drift_mm"):
+              "revolutions_measured"):
         assert isinstance(c[k], float), k
+    # The drift compares the window's first and last whole revolutions: one
+    # revolution has no two, so it is null and the window is not called steady.
+    assert "com_drift_mm" in c and c["com_drift_mm"] is None and c["steady"] is False
     # One revolution, to within one sample (5 degrees of wheel turn).
     assert abs(c["revolutions_measured"] - 1.0) <= 5.0 / 360.0 + 1e-9
     assert abs(c["mean_rpm"] - rpm) < 0.02 * rpm  # the motor holds its speed

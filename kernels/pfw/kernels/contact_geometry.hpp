@@ -78,6 +78,25 @@ PFW_HD inline ContactGeom sphere_cylinder_inside(Vec3 p, double r, Vec3 point, V
   return g;
 }
 
+// Outside of a cylinder (the particles around it: a drum's inner rim, a
+// shaft): same axis conventions. Normal points from the wall away from the axis.
+PFW_HD inline ContactGeom sphere_cylinder_outside(Vec3 p, double r, Vec3 point, Vec3 axis,
+                                                  double cyl_r, double half_length) {
+  ContactGeom g;
+  const Vec3 rel = p - point;
+  const double s = dot(rel, axis);
+  if (half_length > 0.0 && (s > half_length || s < -half_length)) return g;
+  const Vec3 radial = rel - s * axis;
+  const double rho2 = norm2(radial);
+  const double reach = cyl_r + r;  // contact when rho < R + r
+  if (rho2 >= reach * reach) return g;
+  const double rho = std::sqrt(rho2);
+  if (rho == 0.0) return g;  // the centre on the axis: no direction (the sphere is deep inside the wall)
+  g.overlap_m = reach - rho;
+  g.normal = (1.0 / rho) * radial;
+  return g;
+}
+
 // Which feature of a triangle holds the closest point: the face, an edge or a
 // vertex. Edge and vertex contacts are shared by neighbouring triangles and
 // must be counted once (see src/core/walls.cpp).
