@@ -36,13 +36,24 @@ at the transition) and is printed beside it as a cross-check.
 Davis: N_D = (30 / pi) sqrt(g / R), R the carcass's outer radius
 (reference_radius_m, 0.3048 m). Watanabe (1999):
 N_W = N_D / sqrt(sin(theta_c) sqrt(1 - J)), theta_c the dynamic angle of
-repose (--repose-deg, default 30: ASSUMED for polypropylene spheres, not
-measured here) and J the bed's fraction of the vessel's volume, taken as
+repose (--repose-deg, default 30: ASSUMED for polypropylene spheres) and,
+beside it, with theta_c measured from the charge (watanabe_measured_rpm):
+the angle of its centre of mass from straight down at the group's slowest
+cascading speed (charge_com_angle_from_down_deg: for a plane free surface
+the bed is a segment symmetric about that radius, so the angle is the
+surface's tilt; a curved surface makes it an estimate), and J the bed's fraction of the vessel's volume, taken as
 fill_pct / 100 x --bed-fraction-at-full (default 0.85: the spheres' solid
 fraction at 100 % fill, 0.53, over a random close pack's 0.62; ASSUMED).
 
+Scene runs with charge_measures (the annular drum, configs/drum_annulus.yaml)
+work too: their speed is the charge's measured mean_rpm, their gravity the one
+their Froude number implies, and with --max-pack N their fill is
+particles / N x 100 % (N: the vessel's maximum pack; 6,502 for the annulus,
+docs/critical_speed.md) and Watanabe's J = particles / N.
+
 Usage:
   /usr/bin/python3 postproc/critical_speed.py out/critical_map_small
+  /usr/bin/python3 postproc/critical_speed.py out/drum_annulus_speeds --max-pack 6502
   /usr/bin/python3 postproc/critical_speed.py OUT --repose-deg 28 --out figs/
 """
 import argparse
@@ -83,7 +94,7 @@ def gravity_of(row):
     return float("nan")
 
 
-def read_rows(sweep_out):
+def read_rows(sweep_out, max_pack=None):
     path = os.path.join(sweep_out, "sweep.csv")
     if not os.path.isfile(path):
         sys.exit(f"critical_speed.py: {path}: no such file (give the --out folder of a pfwheel sweep)")
@@ -100,6 +111,17 @@ def read_rows(sweep_out):
             for k, key in (("_g", "gravity_mps2"), ("_fill", "fill_pct"), ("_rpm", "rpm")):
                 if not math.isfinite(r[k]) and isinstance(s.get(key), (int, float)):
                     r[k] = float(s[key])
+            # A scene run (the annular drum): its charge's speed and Froude
+            # number give rpm and g; its particle count over the pack, the fill.
+            c = s.get("charge") or {}
+            if not math.isfinite(r["_rpm"]) and isinstance(c.get("mean_rpm"), (int, float)):
+                r["_rpm"] = float(c["mean_rpm"])
+            fr, rr = c.get("froude_number"), c.get("reference_radius_m")
+            if not math.isfinite(r["_g"]) and isinstance(fr, (int, float)) and fr > 0 and rr:
+                w = r["_rpm"] * math.pi / 30.0
+                r["_g"] = round(w * w * rr / fr, 6)
+            if not math.isfinite(r["_fill"]) and max_pack and isinstance(s.get("particles"), int):
+                r["_fill"] = round(100.0 * s["particles"] / max_pack, 3)
         r["_R"] = number(r, "charge_reference_radius_m")
         if not math.isfinite(r["_R"]):
             r["_R"] = R_DEFAULT_M
@@ -148,6 +170,17 @@ def charge_estimates(rows, args):
                  "watanabe_rpm": watanabe_rpm(g, r_m, args.repose_deg, fill / 100.0 * args.bed_fraction_at_full),
                  "unsteady_points": sum(1 for r in rs if number(r, "charge_steady") == 0.0),
                  "criterion": f"charge_fraction_corotating = {CROSSING}, first crossing, linear in Fr"}
+        # The dynamic angle of repose measured from the charge: the angle of
+        # its centre from straight down at the group's slowest speed, where it
+        # still cascades (fraction co-rotating under the crossing); Watanabe's
+        # speed with it beside the one with the stated angle.
+        slow = sorted((r for r in rs if math.isfinite(number(r, "charge_com_angle_from_down_deg"))),
+                      key=lambda r: r["_fr"])
+        if slow and number(slow[0], "charge_fraction_corotating") < CROSSING:
+            theta = number(slow[0], "charge_com_angle_from_down_deg")
+            entry.update({"repose_measured_deg": theta, "repose_measured_at_froude": slow[0]["_fr"],
+                          "watanabe_measured_rpm": watanabe_rpm(g, r_m, theta,
+                                                                fill / 100.0 * args.bed_fraction_at_full)})
         if crossings and len(crossings) == len(by_repeat):
             fr_c = sum(crossings) / len(crossings)
             half_bracket = max((b[1] - b[0]) / 2.0 for b in brackets)
@@ -288,11 +321,18 @@ def main(argv=None):
                     help="dynamic angle of repose for Watanabe's speed, degrees (default 30, ASSUMED)")
     ap.add_argument("--bed-fraction-at-full", type=float, default=0.85,
                     help="the bed's fraction of the vessel at 100 %% fill, for Watanabe's J (default 0.85, ASSUMED)")
+    ap.add_argument("--max-pack", type=int,
+                    help="scene runs (the annular drum): the vessel's maximum pack in spheres, so that fill %% = "
+                         "particles / N x 100 and Watanabe's J = particles / N (the drum at full is full)")
     ap.add_argument("--no-plots", action="store_true", help="write critical_speed.json only")
     args = ap.parse_args(argv)
     out_dir = args.out or args.sweep_out
     os.makedirs(out_dir, exist_ok=True)
-    rows = read_rows(args.sweep_out)
+    if args.max_pack is not None and args.max_pack < 1:
+        sys.exit(f"critical_speed.py: --max-pack {args.max_pack}: must be a sphere count >= 1")
+    if args.max_pack:
+        args.bed_fraction_at_full = 1.0  # a drum at its maximum pack is full
+    rows = read_rows(args.sweep_out, args.max_pack)
     charge = charge_estimates(rows, args)
     drop = drop_estimates(rows)
     result = {"sweep": os.path.abspath(args.sweep_out), "repose_deg": args.repose_deg,
@@ -307,8 +347,10 @@ def main(argv=None):
         what = (f"{e['critical_rpm']:.3g} ± {e['critical_rpm_uncertainty']:.2g} rpm (Fr {e['froude_critical']:.3g} "
                 f"± {e['froude_critical_uncertainty']:.2g})" if e["status"] == "estimated" else e["status"])
         print(f"fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g} m/s²: {what}; Davis {e['davis_rpm']:.3g} rpm, "
-              f"Watanabe {e['watanabe_rpm']:.3g} rpm" + (f"; {e['unsteady_points']} unsteady point(s)"
-                                                          if e["unsteady_points"] else ""))
+              f"Watanabe {e['watanabe_rpm']:.3g} rpm (theta_c {args.repose_deg:g} deg, stated)"
+              + (f", {e['watanabe_measured_rpm']:.3g} rpm (theta_c {e['repose_measured_deg']:.3g} deg, measured at "
+                 f"Fr {e['repose_measured_at_froude']:.2g})" if "watanabe_measured_rpm" in e else "")
+              + (f"; {e['unsteady_points']} unsteady point(s)" if e["unsteady_points"] else ""))
     for e in drop:
         print(f"drop tests, fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g}: " +
               (f"Fr_c {e['froude_critical']:.3g} ± {e['froude_critical_se']:.2g}" if e["status"] == "estimated"

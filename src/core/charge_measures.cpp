@@ -39,7 +39,9 @@ ChargeResult ChargeMeasures::result() const {
     const k::Vec3 b{com_offsets_m_[3 * s + 3], com_offsets_m_[3 * s + 4], com_offsets_m_[3 * s + 5]};
     integral = integral + (0.5 * (sample_times_s_[s + 1] - sample_times_s_[s])) * (a + b);
   }
-  r.com_offset_mm = 1e3 * k::norm(r.window_s > 0 ? integral * (1.0 / r.window_s) : mean_offset(0, n));
+  r.com_offset_m = r.window_s > 0 ? integral * (1.0 / r.window_s) : mean_offset(0, n);
+  r.com_offset_mm = 1e3 * k::norm(r.com_offset_m);
+  r.axis = axis_;
   // The first and the last floor(revolutions / 2) whole revolutions, counted
   // in samples (they are even in the vessel's turn; their times carry up to a
   // step's jitter, which a cut by time would let add or drop a sample).

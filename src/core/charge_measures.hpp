@@ -55,6 +55,8 @@ struct ChargeResult {
   double revolutions_measured = 0;
   double window_s = 0, window_start_s = 0, mean_omega_radps = 0;
   std::int64_t samples = 0;
+  k::Vec3 com_offset_m;   // the time-mean offset vector (com_offset_mm is its length)
+  k::Vec3 axis{0, 0, 1};  // the vessel's axis (unit)
 };
 
 class ChargeMeasures {
@@ -97,6 +99,7 @@ public:
     ar.field("last_time_s", s.last_time_s_);
     ar.field("last_omega_radps", s.last_omega_radps_);
     ar.field("samples", s.samples_);
+    ar.field("axis", s.axis_);
   }
   template <class W> void save_state(W& w) const { state_fields(w, *this); }
   template <class R> void load_state(R& r) { state_fields(r, *this); }
@@ -114,6 +117,7 @@ private:
   double vessel_turned_rad_ = 0;  // integral of omega dt (trapezoid over samples)
   double first_time_s_ = 0, last_time_s_ = 0, last_omega_radps_ = 0;
   std::int64_t samples_ = 0;
+  k::Vec3 axis_{0, 0, 1};
 };
 
 template <class WallGap>
@@ -155,6 +159,7 @@ void ChargeMeasures::sample(const Particles& p, const ChargeAxis& axis, double t
   else first_time_s_ = time_s;
   last_time_s_ = time_s;
   last_omega_radps_ = w;
+  axis_ = a;
   ++samples_;
 }
 

@@ -367,7 +367,8 @@ DropRunResult DropRun::execute() {
   sum.extra["mode"] = io::to_string(cfg_.drop.mode);
   sum.extra["gravity_mps2"] = cfg_.gravity_magnitude_mps2();  // |g|, m/s^2
   if (cfg_.drop.mode == wheel::TestMode::spin) sum.extra["charge"] =
-        charge_json(charge_.result(), ChargeFacts{cfg_.carcass.outer_radius_m, cfg_.gravity_magnitude_mps2(),
+        charge_json(charge_.result(), ChargeFacts{cfg_.carcass.outer_radius_m,
+                                                  {cfg_.gravity_mps2[0], cfg_.gravity_mps2[1], cfg_.gravity_mps2[2]},
                                                   drop.model().sphere_radius_m, charge_.near_wall_gap_m()});
   if (member_) {
     sum.extra["ensemble"] = {{"spun_up_state", member_->source},

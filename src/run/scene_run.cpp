@@ -188,7 +188,7 @@ RunResult SceneRun::execute() {
   if (cfg.charge_measures.enabled()) {
     const Vec3Array& g = cfg.gravity_mps2;
     sum.extra["charge"] = charge_json(
-        charge_.result(), ChargeFacts{cfg.walls.at(0).radius_m, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]),
+        charge_.result(), ChargeFacts{cfg.walls.at(0).radius_m, {g[0], g[1], g[2]},
                                       min_radius_m(sim.particles()), charge_.near_wall_gap_m()});
   }
   writer.finish(sum);

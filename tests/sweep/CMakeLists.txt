@@ -14,3 +14,7 @@ add_test(NAME cli.drum_annulus
          COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_drum_annulus.py)
 set_tests_properties(cli.drum_annulus PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;sweep" TIMEOUT 900)
+# The charge report's angle of repose against exact geometry.
+add_executable(pfw_charge_report_tests test_charge_report.cpp)
+target_link_libraries(pfw_charge_report_tests PRIVATE pfw_run pfw_flags GTest::gtest_main)
+gtest_discover_tests(pfw_charge_report_tests PROPERTIES LABELS "sweep;physics" DISCOVERY_TIMEOUT 60)
