@@ -5,6 +5,8 @@
 
 #include "cli/commands.hpp"
 #include "common/input_error.hpp"
+#include "common/output_error.hpp"
+#include "io/hdf5_library.hpp"
 #include "common/shell_quote.hpp"
 #include "pfw/version.hpp"
 #include "rig/bullet_info.hpp"
@@ -20,6 +22,7 @@ std::string shell_words(int argc, const char* const* argv) {
 }  // namespace pfw::cli
 
 int main(int argc, char** argv) {
+  pfw::io::prepare_hdf5_library();
   CLI::App app{"pfwheel: discrete-element simulator of a particle-filled wheel "
                "and its rolling drop test"};
   app.set_version_flag("--version", std::string("pfwheel ") + pfw::kVersion + " (Bullet " +
@@ -41,6 +44,9 @@ int main(int argc, char** argv) {
   } catch (const pfw::InputError& e) {
     std::cerr << "pfwheel: error: " << e.what() << "\n";
     return pfw::kExitBadInput;
+  } catch (const pfw::OutputError& e) {
+    std::cerr << "pfwheel: output failed: " << e.what() << "\n";
+    return pfw::kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "pfwheel: internal error: " << e.what() << "\n";
     return pfw::kExitFailure;

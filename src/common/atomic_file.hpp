@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/output_error.hpp"
+
 namespace pfw {
 
 // Temporary sibling of `final_path` (same directory, so rename is atomic).
@@ -28,9 +30,13 @@ inline void write_text_atomic(const std::filesystem::path& final_path, const std
   const auto tmp = temp_path_for(final_path);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
+    if (!f) throw OutputError("cannot open " + tmp.string() + " for writing");
     f << text;
-    if (!f.flush()) throw std::runtime_error("cannot write " + tmp.string());
+    if (!f.flush()) {
+      f.close();
+      std::filesystem::remove(tmp);
+      throw OutputError("cannot write " + tmp.string() + " (the disk may be full)");
+    }
   }
   publish(tmp, final_path);
 }

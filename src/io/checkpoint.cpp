@@ -59,7 +59,7 @@ void write_all(int fd, const std::string& data, const std::filesystem::path& fil
     const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error("cannot write the checkpoint " + file.string() + ": " + std::strerror(errno));
+      throw OutputError("cannot write the checkpoint " + file.string() + ": " + std::strerror(errno));
     }
     done += static_cast<std::size_t>(n);
   }
@@ -77,14 +77,14 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
 
   const std::filesystem::path tmp = temp_path_for(file);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create the checkpoint " + tmp.string() + ": " + std::strerror(errno));
+  if (fd < 0) throw OutputError("cannot create the checkpoint " + tmp.string() + ": " + std::strerror(errno));
   try {
     write_all(fd, head, tmp);  // in pieces: the body is not copied
     write_all(fd, w.bytes(), tmp);
     write_all(fd, tail, tmp);
     // On disk before the rename: a crash after it must find the new data.
     if (::fsync(fd) != 0)
-      throw std::runtime_error("cannot flush the checkpoint " + tmp.string() + ": " + std::strerror(errno));
+      throw OutputError("cannot flush the checkpoint " + tmp.string() + ": " + std::strerror(errno));
   } catch (...) {
     ::close(fd);
     std::filesystem::remove(tmp);

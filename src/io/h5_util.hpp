@@ -10,9 +10,34 @@
 #include <string>
 #include <vector>
 
+#include "common/output_error.hpp"
+
 namespace pfw::io::h5 {
 
-[[noreturn]] inline void h5_fail(const std::string& what) { throw std::runtime_error("HDF5: cannot " + what); }
+// The operating system's reason in HDF5's error stack (a failed write names
+// errno's text there, "No space left on device"), or "".
+inline std::string h5_system_reason() {
+  std::string reason;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        auto& r = *static_cast<std::string*>(out);
+        if (!r.empty() || !e->desc) return 0;
+        const std::string d = e->desc;
+        const std::string key = "error message = '";
+        const std::size_t k = d.find(key);
+        if (k != std::string::npos) r = d.substr(k + key.size(), d.find('\'', k + key.size()) - k - key.size());
+        return 0;
+      },
+      &reason);
+  return reason;
+}
+
+// Every HDF5 failure of a writer is an output that could not be written.
+[[noreturn]] inline void h5_fail(const std::string& what) {
+  const std::string why = h5_system_reason();
+  throw OutputError("HDF5: cannot " + what + (why.empty() ? "" : " (" + why + ")"));
+}
 
 inline hid_t check(hid_t id, const std::string& what) {
   if (id < 0) h5_fail(what);

@@ -1,6 +1,8 @@
 #include "io/run_writer.hpp"
 
 #include <hdf5.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 
 #include <algorithm>
 #include <chrono>
@@ -246,6 +248,34 @@ private:
 };
 }  // namespace
 
+namespace {
+// Stops before a write that would not fit: HDF5 1.10 has no journal, and a
+// write that fails half way (a full disk, the file size limit) can leave
+// run.h5.partial's metadata half updated, past repair by a resume. Checked
+// before every snapshot against the free space of the folder and the
+// process's file size limit, with room for the snapshot written raw (the
+// most it can take) and a margin of 4 MiB for the series and the metadata.
+// A disk filled by another process between the check and the write is not
+// caught (docs/reliability.md).
+void require_room(const std::filesystem::path& file, std::uint64_t bytes) {
+  const std::uint64_t need = bytes + (std::uint64_t{4} << 20);
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::exists(file, ec) ? std::filesystem::file_size(file, ec) : 0;
+  const auto mb = [](std::uint64_t b) { return std::to_string(b >> 20) + " MiB"; };
+  struct statvfs fs {};
+  if (::statvfs(file.parent_path().c_str(), &fs) == 0) {
+    const std::uint64_t free_bytes = static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
+    if (free_bytes < need)
+      throw OutputError("not enough room for the next snapshot in " + file.parent_path().string() + ": it needs up to " +
+                        mb(need) + ", " + mb(free_bytes) + " are free (stopped before writing, so the file stays whole)");
+  }
+  struct rlimit lim {};
+  if (::getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && size + need > lim.rlim_cur)
+    throw OutputError("the next snapshot would take " + file.string() + " past the file size limit (ulimit -f) of " +
+                      mb(lim.rlim_cur) + " (stopped before writing, so the file stays whole)");
+}
+}  // namespace
+
 struct RunWriter::Impl {
   std::filesystem::path out_dir, partial, final_h5;
   RunInfo info;
@@ -380,7 +410,11 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   m.out_dir = out_dir;
   m.info = info;
   m.config_file = config_file;
-  std::filesystem::create_directories(out_dir);
+  // Before anything is written: an output folder that cannot be made is a bad --out.
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec || !std::filesystem::is_directory(out_dir))
+    throw InputError(out_dir.string(), "", "", "cannot create the output folder: " + (ec ? ec.message() : "not a directory"));
   m.partial = out_dir / "run.h5.partial";
   m.final_h5 = out_dir / "run.h5";
   // Results of an earlier run in the same folder would otherwise sit beside
@@ -572,6 +606,10 @@ void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles
   const ScopeTimer timer(m.snapshot_write_s);
   if (m.finished) throw std::logic_error("RunWriter::write_snapshot after finish");
   const std::size_t n = p.size();
+  std::uint64_t raw_bytes = n * 14 * sizeof(double);  // id, radius and three vectors a particle
+  for (const MeshFrame& f : meshes)
+    raw_bytes += (f.vertices_m.size() + f.cells.size() + f.cell_values.size() * f.cells.size()) * sizeof(double);
+  require_room(m.partial, raw_bytes);
   // The core keeps particles in a spatially sorted order; outputs are by id.
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});

@@ -5,6 +5,7 @@
 
 #include "common/format.hpp"
 #include "common/input_error.hpp"
+#include "common/output_error.hpp"
 #include "common/units.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
@@ -323,6 +324,7 @@ DropRunResult DropRun::execute() {
   const LoopOutcome loop = run_loop(steps, writer, cfg_.output, request_.quiet, plan,
                                     resumed_ ? std::optional<std::string>(resumed_->loop_state) : std::nullopt);
 
+  if (loop.output_failed) throw OutputError(loop.output_error);
   DropRunResult r;
   r.escaped = drop.escaped();
   nlohmann::json identified = nullptr;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/output_error.hpp"
 #include "io/checkpoint.hpp"
 #include "pfw/version.hpp"
 
@@ -85,10 +86,11 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
     loop.next_checkpoint_s = every_s;
   }
   const auto save = [&] {
-    loop.last_checkpoint_s = run.time_s();
     LoopState at = loop;
+    at.last_checkpoint_s = run.time_s();
     at.wall_s_before += wall_clock_s() - t0;
     checkpoint(run, writer, plan, at);
+    loop.last_checkpoint_s = at.last_checkpoint_s;  // once it is on disk
     ++out.checkpoints;
   };
   try {
@@ -126,10 +128,23 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
       }
       progress.update(run.time_s(), s);
     }
+  } catch (const OutputError& e) {  // a full disk: stop, keep the last checkpoint
+    out.output_failed = true;
+    out.output_error = std::string(e.what()) + " at step " + std::to_string(run.steps_done()) +
+                 (loop.last_checkpoint_s >= 0.0
+                      ? "; the last checkpoint, at t = " + std::to_string(loop.last_checkpoint_s) + " s, is " +
+                            plan.file.string() + ": make room and resume with pfwheel run --resume " +
+                            plan.file.parent_path().string()
+                      : "; no checkpoint was written before it");
+    out.status = "failed: output: " + out.output_error;
   } catch (const std::runtime_error& e) {  // a run that cannot go on (the wheel never landed)
     out.status = std::string("failed: ") + e.what();
   }
   progress.finish();
+  if (out.output_failed) {  // nothing more can be written
+    out.wall_s = wall_clock_s() - t0 + loop.wall_s_before;
+    return out;
+  }
   if (run.steps_done() != loop.last_series) run.write_series(writer);
   if (run.steps_done() != loop.last_snapshot) run.write_snapshot(writer);
   out.wall_s = wall_clock_s() - t0 + loop.wall_s_before;

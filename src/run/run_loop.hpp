@@ -59,6 +59,10 @@ struct LoopOutcome {
   std::string status = "completed";
   double wall_s = 0;
   std::int64_t checkpoints = 0;  // written by this loop
+  // An output could not be written (status "failed: output: <output_error>"):
+  // the run stopped and its owner must not write more (it throws OutputError).
+  bool output_failed = false;
+  std::string output_error;  // what, where, and the checkpoint to resume from
   bool completed() const { return status == "completed"; }
   bool interrupted() const { return status == "interrupted"; }
   bool failed() const { return status.rfind("failed", 0) == 0; }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/input_error.hpp"
+#include "common/output_error.hpp"
 #include "io/config_load.hpp"
 #include "io/lammps_data.hpp"
 #include "io/stl_reader.hpp"
@@ -162,6 +163,7 @@ RunResult SceneRun::execute() {
                             cfg.source_text};
   const LoopOutcome loop = run_loop(steps, writer, cfg.output, request_.quiet, plan,
                                     resumed_ ? std::optional<std::string>(resumed_->loop_state) : std::nullopt);
+  if (loop.output_failed) throw OutputError(loop.output_error);
   RunResult r;
   io::RunSummary& sum = r.summary;
   const std::int64_t s = sim.steps_done();

@@ -235,3 +235,42 @@ def test_an_ensemble_spins_up_once_and_drops_from_the_saved_state(whole_drop, tm
     assert [d["reused"] for d in e3["drops"]] == [True, False, True]
     assert (second / "record.csv").read_bytes() == reference
     assert e3["identified"] == e["identified"]
+
+
+def test_a_full_disk_stops_before_writing_and_the_run_resumes_once_there_is_room(tmp_path):
+    # The file size limit (ulimit -f, with SIGXFSZ ignored so that a write
+    # past it fails with EFBIG as on a full disk) of 8 MB, under which this
+    # run cannot finish: the writer wants room for the next snapshot and
+    # 4 MiB besides. The run must stop before the snapshot that would not
+    # fit (exit 1, the reason and the checkpoint named), leave run.h5.partial
+    # whole, and resume to the uninterrupted run's outputs once the limit is gone.
+    import resource
+
+    def small_disk():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (8_000_000, 8_000_000))
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+
+    args = ["--quiet", "--threads", "1", "--set", "time.duration_s=0.1", "--set", "output.snapshot_every_steps=50",
+            "--set", "output.checkpoint_every_s=0.01"]
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    r = run(["run", DRUM, "--out", str(whole)] + args)
+    assert r.returncode == 0, r.stderr
+    assert (whole / "run.h5").stat().st_size + (4 << 20) > 8_000_000  # the limit does bite
+    r = run(["run", DRUM, "--out", str(cut)] + args, preexec_fn=small_disk)
+    assert r.returncode == 1, r.stderr
+    assert "output failed" in r.stderr and "file size limit" in r.stderr and "stopped before writing" in r.stderr
+    assert "--resume " + str(cut) in r.stderr and "HDF5-DIAG" not in r.stderr
+    assert (cut / CHECKPOINT).exists() and (cut / "run.h5.partial").exists() and not (cut / "summary.json").exists()
+    with h5py.File(cut / "run.h5.partial") as f:  # whole: it opens and reads
+        assert f.attrs["status"] == "running" and len(f["snapshots"]) > 0
+    r = run(["run", "--resume", str(cut), "--quiet", "--threads", "1"])
+    assert r.returncode == 0, r.stderr
+    assert_same_outputs(whole, cut, drop=False)
+
+
+def test_an_output_folder_that_cannot_be_made_is_refused(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    r = run(["run", DRUM, "--out", str(blocker / "out"), "--quiet", "--set", "time.duration_s=0.01"])
+    assert r.returncode == 2, r.stderr
+    assert str(blocker / "out") in r.stderr and "cannot create the output folder" in r.stderr
