@@ -4,12 +4,10 @@ include(GoogleTest)
 # python3 on PATH may be another one without them.
 set(PFW_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's numpy/scipy/h5py")
 
-# The libFuzzer harnesses (tests/fuzz) only in a build configured with
-# PFW_FUZZ=ON (the fuzz preset: clang, ASan+UBSan); nothing else changes.
-set(PFW_FUZZ_AREA "")
-if(PFW_FUZZ)
-  set(PFW_FUZZ_AREA fuzz)
-endif()
+# tests/fuzz: the libFuzzer harnesses in a build configured with PFW_FUZZ=ON
+# (the fuzz preset: clang, ASan+UBSan); in every other build, the same
+# harnesses replaying their corpora and findings once (fuzz_replay.*).
+set(PFW_FUZZ_AREA fuzz)
 
 # Each area owns its subfolder and adds its own test executables there.
 foreach(area architecture kernels core wheel rig io signal ident diagnose cli sweep perf postproc ${PFW_FUZZ_AREA})

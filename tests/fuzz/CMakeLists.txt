@@ -5,6 +5,41 @@
 #   -fsanitize=address,undefined -fsanitize=fuzzer-no-link -fno-sanitize-recover=undefined
 # through CMAKE_CXX_FLAGS (no change to src/ or to pfw_flags); the harnesses
 # add -fsanitize=fuzzer (libFuzzer's main).
+# Without PFW_FUZZ (every other build, CI's included): each harness built
+# with replay_main.cpp instead of libFuzzer, and run once over its seed corpus
+# and its kept findings (fuzz_replay.NAME, label fuzz_replay; seconds): every
+# fault the campaigns found stays fixed. fuzz_record_h5's crash-, leak-, oom-
+# and timeout- findings are left out: they are faults of Debian's libhdf5
+# 1.10.8 on damaged files (a crash, a hang), not pfwheel's (findings/README.md).
+if(NOT PFW_FUZZ)
+  function(pfw_fuzz_replay name lib)
+    add_executable(${name}_replay ${name}.cpp replay_main.cpp)
+    target_link_libraries(${name}_replay PRIVATE ${lib} pfw_common pfw_flags)
+    target_include_directories(${name}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name}_replay PRIVATE PFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/findings/${name})
+      file(GLOB kept LIST_DIRECTORIES false ${CMAKE_CURRENT_SOURCE_DIR}/findings/${name}/*)
+      list(FILTER kept EXCLUDE REGEX "\\.txt$")
+      if(name STREQUAL "fuzz_record_h5")
+        list(FILTER kept EXCLUDE REGEX "/(crash|leak|oom|timeout)-[0-9a-f]+$")
+      endif()
+      list(APPEND inputs ${kept})
+    endif()
+    add_test(NAME fuzz_replay.${name} COMMAND ${name}_replay ${inputs})
+    set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS "fuzz_replay;reliability" TIMEOUT 300
+                         ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  endfunction()
+  pfw_fuzz_replay(fuzz_scene_config pfw_io)
+  pfw_fuzz_replay(fuzz_wheel_config pfw_io)
+  pfw_fuzz_replay(fuzz_sweep_file pfw_io)
+  pfw_fuzz_replay(fuzz_record_csv pfw_ident)
+  pfw_fuzz_replay(fuzz_checkpoint pfw_io)
+  pfw_fuzz_replay(fuzz_stl pfw_io)
+  pfw_fuzz_replay(fuzz_record_h5 pfw_io)
+  return()
+endif()
+
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PFW_FUZZ needs clang (libFuzzer): configure with the fuzz preset "
                       "(CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
