@@ -217,6 +217,8 @@ void Simulation::pair_forces() {
         o.dissipated_friction_j = bt.di_f[t]; o.dissipated_rolling_j = bt.di_r[t];
         o.stiffness_work_j = bt.w_st[t];
         s.add(o);
+        // The overlap, 2 (r_i - lever_i), over the smaller radius: for the guard.
+        s.overlap(2.0 * (rad[i] - bt.li[t]) / std::min(rad[i], rad[bt.j[t]]));
       }
       bt.n = 0;
     };

@@ -15,6 +15,15 @@ namespace {
 constexpr std::size_t kParticleBlock = 256;  // fixed block size: reductions in block order are thread-count independent
 constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
 constexpr std::size_t kWallPrefetchAhead = 8;  // particles
+// The instability guard's bound on a contact's overlap between spheres, over
+// the smaller radius: a whole radius, the smaller sphere's centre at the
+// other's surface, where no contact law means anything and the spheres are
+// passing through each other. Hertz's law is a small-strain model, and runs
+// far short of this bound can already be outside it: the softened PP at the
+// drum's rim speed (4.2 m/s head on) peaks at 15 %, the reduced wheel's
+// large spheres in the small drop at 43 % (summary.json's
+// peak_overlap_fraction reports it for every run; docs/reliability.md).
+constexpr double kMaxOverlapFraction = 1.0;
 
 // Whether two walls share their motion, so one reference frame serves both.
 // Driven walls are compared by their whole current state: the wheel gives
@@ -111,6 +120,8 @@ void Simulation::state_fields(Archive& ar, Self& s) {
   ar.field("mesh_build_vertices", s.mesh_build_vertices_);
   ar.field("mesh_node_forces", s.mesh_node_forces_);
   ar.field("builds", s.builds_); ar.field("builds_for_meshes", s.builds_for_meshes_);
+  ar.field("peak_overlap_frac", s.peak_overlap_frac_);
+  ar.field("peak_wall_overlap_frac", s.peak_wall_overlap_frac_);
   ar.field("ledger", s.ledger_); ar.field("last", s.last_);
   ar.field("last_wall_contacts", s.last_wall_contacts_); ar.field("last_loads", s.last_loads_);
 }
@@ -491,6 +502,7 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
         break;
       }
     const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
+    s.overlap(hit.geom.overlap_m / r);
     const double lever = r - 0.5 * hit.geom.overlap_m;
     const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
     // The wall's own surface point under the sphere moves the contact: a
@@ -531,9 +543,11 @@ void Simulation::reduce() {
     a.elastic_n += b.elastic_n; a.elastic_t += b.elastic_t; a.elastic_r += b.elastic_r;
     a.diss_n += b.diss_n; a.diss_t += b.diss_t; a.diss_f += b.diss_f; a.diss_r += b.diss_r;
     a.work_walls += b.work_walls; a.work_stiffness += b.work_stiffness; a.contacts += b.contacts;
+    a.overlap(b.max_overlap_frac);
   };
   for (const Sums& s : pair_block_sums_) add(tot, s);
   const std::int64_t pair_contacts = tot.contacts;
+  const double pair_overlap = tot.max_overlap_frac;
   for (const Sums& s : part_block_sums_) add(walls_only, s);
   add(tot, walls_only);
   ledger_.dissipated_normal_damping_j += tot.diss_n;
@@ -544,6 +558,9 @@ void Simulation::reduce() {
   ledger_.work_by_stiffness_change_j += tot.work_stiffness;
   last_ = tot;
   last_.contacts = pair_contacts;
+  last_.max_overlap_frac = pair_overlap;  // the guard's: between spheres
+  peak_overlap_frac_ = std::max(peak_overlap_frac_, pair_overlap);
+  peak_wall_overlap_frac_ = std::max(peak_wall_overlap_frac_, walls_only.max_overlap_frac);
   last_wall_contacts_ = walls_only.contacts;
   const std::size_t nw = walls_.size();
   for (std::size_t w = 0; w < nw; ++w) {
@@ -601,6 +618,11 @@ std::string Simulation::instability() const {
              " m/s (half the elastic wave speed of the softest particle material): the time step may be too long "
              "against the Rayleigh limit, a stiffness too high, or a wall moving too fast";
   }
+  if (last_.max_overlap_frac > kMaxOverlapFraction)
+    return "a contact overlaps by " + std::to_string(100.0 * last_.max_overlap_frac) +
+           " % of its smaller sphere's radius (the bound is " + std::to_string(100.0 * kMaxOverlapFraction) +
+           " %): the spheres pass through each other, so the step is too long for the contacts' stiffness, or a "
+           "wall or a load drives them together faster than their contacts can hold them apart";
   return {};
 }
 

@@ -97,6 +97,11 @@ public:
   Particles& mutable_particles() { return parts_; }  // for tests that set states
   const std::vector<Wall>& walls() const { return walls_; }
   std::int64_t neighbour_builds() const { return builds_; }
+  // The deepest contact overlap of the run so far, over the smaller radius,
+  // between spheres and of a sphere on a wall (the instability guard stops a
+  // run whose step passes 1 between spheres).
+  double peak_overlap_fraction() const { return peak_overlap_frac_; }
+  double peak_wall_overlap_fraction() const { return peak_wall_overlap_frac_; }
   // Of those, the builds that the particles alone did not need (each was
   // within its skin in some frame): a mesh wall moved too far.
   std::int64_t neighbour_builds_for_meshes() const { return builds_for_meshes_; }
@@ -184,6 +189,8 @@ private:
     double elastic_n = 0, elastic_t = 0, elastic_r = 0;
     double diss_n = 0, diss_t = 0, diss_f = 0, diss_r = 0, work_walls = 0, work_stiffness = 0;
     std::int64_t contacts = 0;
+    double max_overlap_frac = 0;  // the deepest contact's overlap over its smaller radius
+    void overlap(double frac) { max_overlap_frac = frac > max_overlap_frac ? frac : max_overlap_frac; }
     void add(const k::ContactOut& o) {  // one contact's energies
       elastic_n += o.elastic_normal_j; elastic_t += o.elastic_tangential_j; elastic_r += o.elastic_rolling_j;
       diss_n += o.dissipated_normal_j; diss_t += o.dissipated_tangential_damping_j;
@@ -241,6 +248,7 @@ private:
   std::vector<std::vector<k::Vec3>> mesh_node_forces_;     // per wall (deformable meshes)
   std::vector<std::vector<MeshForce>> part_block_mesh_forces_;
   std::int64_t builds_ = 0, builds_for_meshes_ = 0;
+  double peak_overlap_frac_ = 0, peak_wall_overlap_frac_ = 0;
   bool particles_within_skins_ = false;  // set by needs_rebuild()
   bool any_mesh_ = false;
   double rmax_m_ = 0;

@@ -363,6 +363,8 @@ DropRunResult DropRun::execute() {
                {"pad_height_m", drop.pad_height_m()},
                {"energy_balance", energy_balance(steps.start_energy(), e)},
                {"neighbour_builds", sim.neighbour_builds()},
+               {"peak_overlap_fraction", sim.peak_overlap_fraction()},
+               {"peak_wall_overlap_fraction", sim.peak_wall_overlap_fraction()},
                {"peak_rss_mb", peak_rss_mb()},
                {"stage_seconds_by_phase", stage_seconds_by_phase_json(drop)}};
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;

@@ -176,6 +176,8 @@ RunResult SceneRun::execute() {
   const EnergyLedger e = sim.energy();
   const SeriesSample last = sim.sample();
   sum.extra = {{"neighbour_builds", sim.neighbour_builds()},
+               {"peak_overlap_fraction", sim.peak_overlap_fraction()},
+               {"peak_wall_overlap_fraction", sim.peak_wall_overlap_fraction()},
                {"time_step_s", sim.step_s()},
                {"particle_contacts", last.particle_contacts},
                {"wall_contacts", last.wall_contacts},

@@ -51,5 +51,24 @@ TEST(Guard, NamesAParticleWhoseStateIsNotFinite) {
   }
 }
 
+// Two spheres of radius r = 6.35 mm placed overlapping by a fraction of r:
+// the guard is quiet at 90 % and names the overlap at 110 % (its bound is a
+// whole radius).
+TEST(Guard, NamesAContactOverlappingBeyondARadius) {
+  const MaterialConfig m = testing::material(0.6, 0.4, 1e7);
+  const double r = 0.00635;
+  for (double frac : {0.9, 1.1}) {
+    Particles p = testing::make_particles({{{0, 0, 0}, {}, {}}, {{2 * r - frac * r, 0, 0}, {}, {}}}, 900.0);
+    SimulationParams sp;
+    sp.step_s = 1e-5;
+    sp.skin_m = 0.003;
+    const Simulation sim(p, {}, MaterialTable({m}, ContactConfig{}), sp);  // its first forces are computed
+    EXPECT_NEAR(sim.peak_overlap_fraction(), frac, 1e-12);
+    const std::string what = sim.instability();
+    if (frac < 1.0) EXPECT_EQ(what, "");
+    else EXPECT_NE(what.find("a contact overlaps by 110.0"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace pfw
