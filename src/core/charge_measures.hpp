@@ -79,6 +79,14 @@ public:
   std::int64_t samples() const { return samples_; }
   double window_s() const { return samples_ > 0 ? last_time_s_ - first_time_s_ : 0.0; }
   double first_time_s() const { return first_time_s_; }
+  // Whether a sample is due at time t, one every every_s from the first (so
+  // the sample times follow from the state: a resumed run samples where the
+  // whole one did).
+  bool due(double t_s, double every_s) const {
+    return samples_ == 0 || t_s >= first_time_s_ + static_cast<double>(samples_) * every_s - 1e-12;
+  }
+  // Whether the samples so far span a window of window_s.
+  bool covers(double window_s) const { return samples_ > 0 && this->window_s() >= window_s - 1e-9; }
   double near_wall_gap_m() const { return near_wall_gap_m_; }
   ChargeResult result() const;
 

@@ -54,6 +54,7 @@ struct Batch {
   double el_n[kBatch], el_t[kBatch], el_r[kBatch];
   double di_n[kBatch], di_t[kBatch], di_f[kBatch], di_r[kBatch], w_st[kBatch];
   double shift[kBatch];  // periodic: j's image is j + shift along the periodic axis
+  double overlap_frac[kBatch];  // overlap over the smaller radius (the instability guard's)
 };
 
 struct ParticleArrays {  // read-only in this pass
@@ -95,6 +96,7 @@ PFW_INLINE void contact_law_loop(const ParticleArrays& p, const MaterialTable& m
     bt.tx[t] = o.rolling_torque_nm.x; bt.ty[t] = o.rolling_torque_nm.y; bt.tz[t] = o.rolling_torque_nm.z;
     bt.nfx[t] = nxf.x; bt.nfy[t] = nxf.y; bt.nfz[t] = nxf.z;
     bt.li[t] = li; bt.lj[t] = lj;
+    bt.overlap_frac[t] = g.overlap_m / (ri < rj ? ri : rj);
     bt.el_n[t] = o.elastic_normal_j; bt.el_t[t] = o.elastic_tangential_j; bt.el_r[t] = o.elastic_rolling_j;
     bt.di_n[t] = o.dissipated_normal_j; bt.di_t[t] = o.dissipated_tangential_damping_j;
     bt.di_f[t] = o.dissipated_friction_j; bt.di_r[t] = o.dissipated_rolling_j;
@@ -217,8 +219,7 @@ void Simulation::pair_forces() {
         o.dissipated_friction_j = bt.di_f[t]; o.dissipated_rolling_j = bt.di_r[t];
         o.stiffness_work_j = bt.w_st[t];
         s.add(o);
-        // The overlap, 2 (r_i - lever_i), over the smaller radius: for the guard.
-        s.overlap(2.0 * (rad[i] - bt.li[t]) / std::min(rad[i], rad[bt.j[t]]));
+        s.overlap(bt.overlap_frac[t]);
       }
       bt.n = 0;
     };

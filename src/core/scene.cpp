@@ -68,7 +68,7 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
   const Periodic per = periodic_of(cfg);
   if (per.on()) {
     nz = std::max(1L, static_cast<long>(per.length_m / a));
-    const double c0_a = cfg.walls.empty() ? 0.0 : cyl->point_m[static_cast<std::size_t>(per.axis)];
+    const double c0_a = cyl->point_m[static_cast<std::size_t>(per.axis)];
     const double u_a = per.axis == 0 ? u.x : per.axis == 1 ? u.y : u.z;  // +-1
     az = per.length_m / static_cast<double>(nz) / u_a;
     z0 = (per.min_m - c0_a) / u_a + 0.5 * az;
@@ -81,8 +81,9 @@ Particles lattice_fill(const SceneConfig& cfg, const MaterialTable& mats) {
       cores.push_back({v3(w.point_m), (1.0 / k::norm(v3(w.axis))) * v3(w.axis), w.radius_m + r + margin + pc.lattice_jitter_m});
   const auto clear_of_cores = [&](k::Vec3 x) {
     for (const Core& c : cores) {
-      const k::Vec3 rel = x - c.point;
-      if (k::norm(rel - k::dot(rel, c.axis) * c.axis) < c.min_rho) return false;
+      k::Vec3 radial;
+      k::cylinder_radial(x, c.point, c.axis, 0.0, radial);
+      if (k::norm(radial) < c.min_rho) return false;
     }
     return true;
   };
@@ -150,8 +151,8 @@ BuiltScene build_scene(const SceneConfig& cfg, const std::vector<TriangleMesh>& 
   } else {
     parts = lattice_fill(cfg, mats);
   }
-  double rmin = 1e300;
-  for (double r : parts.radius_m) rmin = std::min(rmin, r);
+  double rmin = 1e300, rmax = 0.0;
+  for (double r : parts.radius_m) { rmin = std::min(rmin, r); rmax = std::max(rmax, r); }
   BuiltScene out;
   out.time_step = choose_time_step(cfg.time.step_s, cfg.time.rayleigh_fraction, mats.material(species),
                                    rmin, cfg.source_file);
@@ -166,8 +167,6 @@ BuiltScene build_scene(const SceneConfig& cfg, const std::vector<TriangleMesh>& 
   sp.gravity_mps2 = v3(cfg.gravity_mps2);
   sp.periodic = periodic_of(cfg);
   if (sp.periodic.on()) {
-    double rmax = 0.0;
-    for (double r : parts.radius_m) rmax = std::max(rmax, r);
     const double cell_m = 2.0 * rmax + sp.skin_m;
     if (sp.periodic.length_m < 3.0 * cell_m)
       throw InputError(cfg.source_file, "periodic.max_m", std::to_string(cfg.periodic.max_m),

@@ -19,10 +19,10 @@ constexpr std::size_t kWallPrefetchAhead = 8;  // particles
 // the smaller radius: a whole radius, the smaller sphere's centre at the
 // other's surface, where no contact law means anything and the spheres are
 // passing through each other. Hertz's law is a small-strain model, and runs
-// far short of this bound can already be outside it: the softened PP at the
-// drum's rim speed (4.2 m/s head on) peaks at 15 %, the reduced wheel's
-// large spheres in the small drop at 43 % (summary.json's
-// peak_overlap_fraction reports it for every run; docs/reliability.md).
+// far short of this bound can already be outside it: configs/drum_small.yaml
+// (the softened PP at 131 rpm) peaks at 7.9 %, the reduced wheel's large
+// spheres in the small drop at 43 % (summary.json's peak_overlap_fraction
+// reports it for every run; docs/reliability.md).
 constexpr double kMaxOverlapFraction = 1.0;
 
 // Whether two walls share their motion, so one reference frame serves both.

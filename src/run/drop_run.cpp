@@ -116,7 +116,7 @@ public:
   }
   bool finished() const override {
     if (!spin_) return drop_.done();
-    return charge_.started() && charge_.window_s() >= window_s_ - 1e-9;
+    return charge_.covers(window_s_);
   }
   std::string ended_status() const override { return drop_.escaped() > 0 ? "escaped" : ""; }
   // The first 0.25 s after the impact, where the carcass deforms most.
@@ -171,14 +171,11 @@ private:
     f.cells = {0, 2, 1, 0, 3, 2};  // normals up (+y)
     return f;
   }
-  // A sample every sample_every_s_ from the first (taken at the first step
-  // of the ready hold): the times follow from the state, so a resumed run
-  // samples where the whole one did.
+  // A sample every sample_every_s_ from the first, taken at the first step
+  // of the ready hold.
   void sample_charge() {
     const double t = drop_.time_s();
-    if (charge_.started() &&
-        t < charge_.first_time_s() + static_cast<double>(charge_.samples()) * sample_every_s_ - 1e-12)
-      return;
+    if (!charge_.due(t, sample_every_s_)) return;
     const rig::HubState h = drop_.rig().hub();
     const ChargeAxis axis{h.centre_m, {0, 0, 1}, h.angular_velocity_radps};
     const wheel::CarcassMesh& mesh = drop_.model().mesh;

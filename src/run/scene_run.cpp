@@ -59,7 +59,8 @@ public:
     if (start_motion_ && sim_.steps_done() == start_step_)
       give_solid_body_rotation(sim_.mutable_particles(), *start_motion_);
     sim_.step();
-    if (cfg_.charge_measures.enabled() && sim_.time_s() >= window_open_s_ - 1e-12 && !window_done()) sample_charge();
+    if (cfg_.charge_measures.enabled() && sim_.time_s() >= window_open_s_ - 1e-12 && !charge_.covers(window_s_))
+      sample_charge();
   }
   bool finished() const override { return sim_.steps_done() >= total_steps_; }
   std::int64_t steps_done() const override { return sim_.steps_done(); }
@@ -78,22 +79,18 @@ public:
   std::string instability() const override { return sim_.instability(); }
 
 private:
-  bool window_done() const { return charge_.started() && charge_.window_s() >= window_s_ - 1e-9; }
-  // A sample every sample_every_s_ from the window's first (the times follow
-  // from the state, as in a spin run of the wheel).
+  // A sample every sample_every_s_ from the window's first.
   void sample_charge() {
     const double t = sim_.time_s();
-    if (charge_.started() &&
-        t < charge_.first_time_s() + static_cast<double>(charge_.samples()) * sample_every_s_ - 1e-12)
-      return;
+    if (!charge_.due(t, sample_every_s_)) return;
     const Wall& vessel = sim_.walls().at(0);
     const ChargeAxis axis{vessel.motion.axis_point_m, vessel.motion.axis, vessel.motion.omega_radps};
     const Particles& p = sim_.particles();
     charge_.sample(p, axis, t, [&](std::size_t i) {
       // The sphere's surface to the vessel's cylinder (particles inside it).
-      const k::Vec3 rel = k::Vec3{p.x_m[i], p.y_m[i], p.z_m[i]} - vessel.point_m;
-      const double rho = k::norm(rel - k::dot(rel, vessel.direction) * vessel.direction);
-      return vessel.radius_m - rho - p.radius_m[i];
+      k::Vec3 radial;
+      k::cylinder_radial({p.x_m[i], p.y_m[i], p.z_m[i]}, vessel.point_m, vessel.direction, 0.0, radial);
+      return vessel.radius_m - k::norm(radial) - p.radius_m[i];
     });
   }
 

@@ -12,12 +12,10 @@ import time
 
 import pytest
 
-PFWHEEL = os.environ.get("PFWHEEL", "pfwheel")
-HERE = os.path.dirname(os.path.abspath(__file__))
-SRC = os.path.dirname(os.path.dirname(HERE))
+from pfw_runs import ENV, PFWHEEL, SRC, run, summary
+
 SPIN = os.path.join(SRC, "configs", "sweeps", "spin_small.yaml")
 SCRIPT = os.path.join(SRC, "postproc", "critical_speed.py")
-ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
 R_M = 0.3048
 
 
@@ -27,18 +25,6 @@ def davis_rpm(g):
 
 # A quick spin run: half fill, one revolution measured.
 QUICK = ["--set", "fill.fill_pct=50", "--set", "wheel_test.charge_revolutions=1"]
-
-
-def run(*args, check=True):
-    p = subprocess.run([PFWHEEL, "run", *args], capture_output=True, text=True, env=ENV)
-    if check and p.returncode != 0:
-        raise AssertionError(f"exit {p.returncode}\n{p.stdout}\n{p.stderr}")
-    return p
-
-
-def summary(out):
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
 
 
 def test_a_spin_run_measures_the_charge(tmp_path):

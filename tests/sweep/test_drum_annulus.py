@@ -5,7 +5,6 @@ ctest with PFWHEEL set to the binary and Debian's /usr/bin/python3.
 
 A small bed (600 spheres, 9 % of the annulus' 6,502) keeps each run to seconds.
 """
-import json
 import math
 import os
 import signal
@@ -15,11 +14,9 @@ import time
 import h5py
 import numpy as np
 
-PFWHEEL = os.environ.get("PFWHEEL", "pfwheel")
-HERE = os.path.dirname(os.path.abspath(__file__))
-SRC = os.path.dirname(os.path.dirname(HERE))
+from pfw_runs import ENV, PFWHEEL, SRC, run, summary
+
 DRUM = os.path.join(SRC, "configs", "drum_annulus.yaml")
-ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
 R_M, G = 0.3048, 9.81
 DAVIS_RPM = 30.0 / math.pi * math.sqrt(G / R_M)  # 54.2 rpm
 
@@ -34,18 +31,6 @@ def small(rpm, spin_up=2, revolutions=2, settle_s=0.3):
     for w in (0, 1):
         args += ["--set", f"walls[{w}].motion.rpm={rpm}", "--set", f"walls[{w}].motion.start_s={settle_s}"]
     return args
-
-
-def run(*args, check=True):
-    p = subprocess.run([PFWHEEL, "run", *args], capture_output=True, text=True, env=ENV)
-    if check and p.returncode != 0:
-        raise AssertionError(f"exit {p.returncode}\n{p.stdout}\n{p.stderr}")
-    return p
-
-
-def summary(out):
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
 
 
 ROLLING = ["--set", "contact.rolling=epsd", "--set", "materials[0].rolling_friction=0.2"]

@@ -58,16 +58,24 @@ PFW_HD inline ContactGeom sphere_disc(Vec3 p, double r, Vec3 centre, Vec3 normal
   return g;
 }
 
-// Inside of a cylinder (axis through `point` along unit `axis`, radius R,
-// axial extent |s| <= half_length; half_length <= 0: infinite). Normal points
-// from the wall towards the axis.
+// The part across the axis of p's offset from a cylinder's axis (through
+// `point` along unit `axis`), and false if p is beyond the cylinder's axial
+// extent |s| <= half_length (half_length <= 0: infinite).
+PFW_HD inline bool cylinder_radial(Vec3 p, Vec3 point, Vec3 axis, double half_length, Vec3& radial) {
+  const Vec3 rel = p - point;
+  const double s = dot(rel, axis);
+  if (half_length > 0.0 && (s > half_length || s < -half_length)) return false;
+  radial = rel - s * axis;
+  return true;
+}
+
+// Inside of a cylinder (radius R; axis and extent as cylinder_radial). Normal
+// points from the wall towards the axis.
 PFW_HD inline ContactGeom sphere_cylinder_inside(Vec3 p, double r, Vec3 point, Vec3 axis,
                                                  double cyl_r, double half_length) {
   ContactGeom g;
-  const Vec3 rel = p - point;
-  const double s = dot(rel, axis);
-  if (half_length > 0.0 && (s > half_length || s < -half_length)) return g;
-  const Vec3 radial = rel - s * axis;
+  Vec3 radial;
+  if (!cylinder_radial(p, point, axis, half_length, radial)) return g;
   const double rho2 = norm2(radial);
   const double reach = cyl_r - r;  // contact when rho > R - r
   if (reach > 0.0 && rho2 <= reach * reach) return g;
@@ -79,14 +87,12 @@ PFW_HD inline ContactGeom sphere_cylinder_inside(Vec3 p, double r, Vec3 point, V
 }
 
 // Outside of a cylinder (the particles around it: a drum's inner rim, a
-// shaft): same axis conventions. Normal points from the wall away from the axis.
+// shaft): the same conventions. Normal points from the wall away from the axis.
 PFW_HD inline ContactGeom sphere_cylinder_outside(Vec3 p, double r, Vec3 point, Vec3 axis,
                                                   double cyl_r, double half_length) {
   ContactGeom g;
-  const Vec3 rel = p - point;
-  const double s = dot(rel, axis);
-  if (half_length > 0.0 && (s > half_length || s < -half_length)) return g;
-  const Vec3 radial = rel - s * axis;
+  Vec3 radial;
+  if (!cylinder_radial(p, point, axis, half_length, radial)) return g;
   const double rho2 = norm2(radial);
   const double reach = cyl_r + r;  // contact when rho < R + r
   if (rho2 >= reach * reach) return g;
