@@ -31,7 +31,7 @@ carcass:
   ring_inner_diameter_m: 0.004  # 4 mm rings (thesis)
   ring_wire_diameter_m: 0.0008  # ASSUMED: the gauge that weighs 5 kg/m^2 in a 4-in-1 weave
   link_stiffness_n_per_m: 0     # step_limited only; 0: the stiffest stable at the step
-  link_damping_ratio: 0.2       # of each link's two-node critical damping, ASSUMED
+  link_relaxation_time_s: 1.0e-5 # Kelvin-Voigt: each link's dashpot is its stiffness x this, ASSUMED
   node_contact_radius_m: 0.002
 rim: {radius_m: 0.127, material: aluminium}
 fill:

@@ -1,6 +1,7 @@
 #include "core/materials.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "pfw/kernels/viscoelastic_damping.hpp"
@@ -27,9 +28,12 @@ MaterialTable::MaterialTable(const std::vector<MaterialConfig>& materials,
                    ? 0.0 : std::sqrt(m1.rolling_friction * m2.rolling_friction);
       // Tsuji's beta gives the Hertzian contact exactly this restitution
       // (tests/core/test_contact_physics.cpp, Restitution.TsujiFormIsExactForHertz).
-      p.beta_n = k::tsuji_beta(p.restitution);
+      // Floored at zero (contact.limit_damping), the beta that gives the same
+      // e with the floor (viscoelastic_damping.hpp).
+      p.beta_n = contact.limit_damping ? k::limited_tsuji_beta(p.restitution) : k::tsuji_beta(p.restitution);
       // gamma_t / gamma_n = factor sqrt(S_t / S_n), S_t / S_n = 4 G* / E* (beta_t = factor beta_n).
       p.tangential_damping_ratio = contact.tangential_damping_factor * std::sqrt(4.0 * p.g_eff_pa / p.e_eff_pa);
+      p.min_normal_force_n = contact.limit_damping ? 0.0 : -std::numeric_limits<double>::infinity();
       pairs_[a * n + b] = p;
     }
   }

@@ -20,6 +20,7 @@ struct PairProperties {
   double e_eff_pa = 0, g_eff_pa = 0;
   double restitution = 0, beta_n = 0, mu = 0, mu_r = 0;
   double tangential_damping_ratio = 0;  // gamma_t / gamma_n
+  double min_normal_force_n = 0;        // contact.limit_damping: 0, else -infinity
 };
 
 class MaterialTable {
@@ -41,7 +42,8 @@ public:
   // effective radius and mass.
   k::ContactCoeffs coeffs(int a, int b, double r_eff_m, double m_eff_kg) const {
     const PairProperties& p = pair(a, b);
-    return {r_eff_m, m_eff_kg, p.e_eff_pa, p.g_eff_pa, p.beta_n, p.mu, p.mu_r, p.tangential_damping_ratio};
+    return {r_eff_m, m_eff_kg, p.e_eff_pa, p.g_eff_pa, p.beta_n, p.mu, p.mu_r, p.tangential_damping_ratio,
+            p.min_normal_force_n};
   }
 
 private:

@@ -45,6 +45,14 @@ struct ContactConfig {
   // Tangential damping as a multiple of the normal damping ratio (LAMMPS
   // `tangential mindlin NULL 1.0 mu`: 1.0).
   double tangential_damping_factor = 1.0;
+  // Whether the normal force may turn attractive as a contact parts (the
+  // dashpot's pull while the overlap shrinks fast): false keeps Tsuji's form
+  // whole, as LAMMPS and LIGGGHTS do by default; true floors the normal
+  // force at zero (LAMMPS `limit_damping`): dry spheres do not stick. Either
+  // way a head-on impact rebounds at the configured restitution: floored,
+  // beta is solved for it (k::limited_tsuji_beta), where LAMMPS keeps
+  // Tsuji's beta and so rebounds above it (0.397 for 0.3).
+  bool limit_damping = false;
 };
 
 // Prescribed rigid motion of a wall: rotation at a constant rate about an axis.

@@ -511,7 +511,22 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     const k::Vec3 on_wall = p - (r - hit.geom.overlap_m) * hit.geom.normal;
     const k::Vec3 v_wall = wall.velocity_at(on_wall, hit.element);
     const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
-    const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m);
+    std::array<double, 3> wgt{};
+    double m_eff = m;  // against an infinitely heavy wall
+    if (wall.deformable) {
+      const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
+      wgt = barycentric_weights(on_wall, wall.vertices_m[static_cast<std::size_t>(tri[0])],
+                                wall.vertices_m[static_cast<std::size_t>(tri[1])],
+                                wall.vertices_m[static_cast<std::size_t>(tri[2])]);
+      if (!wall.vertex_inverse_mass_per_kg.empty()) {
+        double inv_point = 0.0;  // 1 / (the mesh point's apparent mass)
+        for (int c = 0; c < 3; ++c)
+          inv_point += wgt[static_cast<std::size_t>(c)] * wgt[static_cast<std::size_t>(c)] *
+                       wall.vertex_inverse_mass_per_kg[static_cast<std::size_t>(tri[static_cast<std::size_t>(c)])];
+        m_eff = m / (1.0 + m * inv_point);
+      }
+    }
+    const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m_eff);
     const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
                                                 next[h].history, &next[h].rolling, dt);
     f += o.force_n;
@@ -524,11 +539,6 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     s.add(o);
     s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
     if (wall.deformable) {  // the force goes back to the triangle's vertices
-      const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
-      const std::array<double, 3> wgt =
-          barycentric_weights(on_wall, wall.vertices_m[static_cast<std::size_t>(tri[0])],
-                              wall.vertices_m[static_cast<std::size_t>(tri[1])],
-                              wall.vertices_m[static_cast<std::size_t>(tri[2])]);
       mesh_forces.push_back(MeshForce{static_cast<std::uint32_t>(hit.wall), static_cast<std::uint32_t>(hit.element),
                                       wgt, -1.0 * o.force_n});
     }

@@ -38,6 +38,12 @@ struct Wall {
   // reference frame of the rebuild test.
   bool deformable = false;
   std::vector<k::Vec3> vertex_velocities_mps;
+  // Deformable mesh: each vertex's inverse mass, 1/kg (0: held, e.g. a bead
+  // on the rim). A contact then has the reduced mass of the sphere and the
+  // mesh point it touches, 1 / sum(w_i^2 / m_i) over the triangle's vertices
+  // with their barycentric weights w_i (the inertia the contact force meets
+  // there). Empty: the wall is infinitely heavy, as every rigid wall.
+  std::vector<double> vertex_inverse_mass_per_kg;
 
   // Updates the current pose: a prescribed motion to time t, a driven one as
   // last set; a deformable mesh keeps the vertices it was given.

@@ -181,7 +181,10 @@ struct SceneSchema {
         .choice("rolling", &ContactConfig::rolling, Need::optional, kRollingModels,
                 "rolling resistance model")
         .number("tangential_damping_factor", &ContactConfig::tangential_damping_factor, Need::optional, ge(0),
-                "tangential damping as a multiple of the normal damping ratio");
+                "tangential damping as a multiple of the normal damping ratio")
+        .boolean("limit_damping", &ContactConfig::limit_damping,
+                 "floor the normal force at zero, so the dashpot never pulls a parting contact (LAMMPS "
+                 "limit_damping; beta solved for the configured restitution); false: Tsuji's form whole");
 
     material.text("name", &MaterialConfig::name, Need::required, "unique name, referenced by particles and walls")
         .number("density_kg_per_m3", &MaterialConfig::density_kg_per_m3, Need::required, gt(0), "kg/m^3")
@@ -387,8 +390,9 @@ struct WheelSchema {
                 "chainmail mass per area, kg/m^2 (ASSUMED 5)")
         .number("link_stiffness_n_per_m", &wheel::CarcassConfig::link_stiffness_n_per_m, Need::optional, ge(0),
                 "axial stiffness of a taut link, N/m; 0: the net alone stable at 4 steps")
-        .number("link_damping_ratio", &wheel::CarcassConfig::link_damping_ratio, Need::optional, ge(0),
-                "link dashpot as a fraction of the critical damping of two nodes on a link")
+        .number("link_relaxation_time_s", &wheel::CarcassConfig::link_relaxation_time_s, Need::optional, ge(0),
+                "Kelvin-Voigt relaxation time of a taut link, s: its dashpot is stiffness x this (mesh-independent; "
+                "replaces link_damping_ratio)")
         .choice("link_law", &wheel::CarcassConfig::link_law, Need::optional, kLinkLaws,
                 "step_limited: the stiffest link an explicit step resolves (numerical); ring_geometry: the rings' "
                 "own stiffness (Roark ring, k = k_ring w / L), solved implicitly")
@@ -401,7 +405,10 @@ struct WheelSchema {
         .integer("link_solve_max_sweeps", &wheel::CarcassConfig::link_solve_max_sweeps, Need::optional, 1,
                  "compliant links: at most this many Gauss-Seidel sweeps per step")
         .number("node_contact_radius_m", &wheel::CarcassConfig::node_contact_radius_m, Need::optional, gt(0),
-                "contact radius of a carcass node on the pad and the rim, m");
+                "contact radius of a carcass node on the pad and the rim, m")
+        .retired("link_damping_ratio",
+                 "a ratio of each link's two-node mode made the dashpot follow the mesh size; give "
+                 "link_relaxation_time_s instead (0.2 at the 64 x 24 mesh is 1.0e-5 s; docs/wheel.md)");
     rim.number("radius_m", &wheel::RimConfig::radius_m, Need::optional, gt(0), "rim radius, m (10 in rim)")
         .text("material", &wheel::RimConfig::material, Need::optional, "rim material");
     fill.text("material", &wheel::FillConfig::material, Need::optional, "sphere material")

@@ -293,11 +293,20 @@ public:
     return *this;
   }
 
+  // A key that no longer exists: a config that still gives it is refused
+  // with `why` (what replaces it), not as an unknown key.
+  Section& retired(std::string key, std::string why) {
+    retired_.emplace_back(std::move(key), std::move(why));
+    return *this;
+  }
+
   // Reads and validates `node` (a map) into `out`; `path` is the node's key path.
   void read(const YAML::Node& node, T& out, const Context& ctx, const std::string& path) const {
     const auto entries = map_entries(node, ctx, path);
     std::map<std::string, YAML::Node> given;
     for (const auto& [key, value] : entries) {
+      for (const auto& [gone, why] : retired_)
+        if (key == gone) ctx.fail(child_path(path, key), "", "retired key: " + why);
       if (find(key) == nullptr)
         ctx.fail(child_path(path, key), "", "unknown key (allowed: " + join(key_names(), ", ") + ")");
       given.emplace(key, value);
@@ -353,6 +362,7 @@ private:
 
   std::vector<Reader> readers_;
   std::vector<Check> checks_;
+  std::vector<std::pair<std::string, std::string>> retired_;
 };
 
 // The key reference as Markdown: one table per section, in table order.

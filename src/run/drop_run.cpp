@@ -201,7 +201,10 @@ private:
 nlohmann::json carcass_json(const wheel::Carcass& c, const wheel::CarcassConfig& cfg) {
   nlohmann::json j{{"model", io::to_string(cfg.model)},
                    {"link_law", io::to_string(cfg.link_law)},
-                   {"link_stiffness_n_per_m", c.link_stiffness_n_per_m()}};
+                   {"link_stiffness_n_per_m", c.link_stiffness_n_per_m()},
+                   {"link_relaxation_time_s", cfg.link_relaxation_time_s}};
+  const auto zeta = c.link_damping_ratio_applied();
+  j["link_damping_ratio_applied"] = {{"min", zeta.min}, {"mean", zeta.mean}, {"max", zeta.max}};
   if (c.net().compliant())
     j.update({{"ring_stiffness_n_per_m", c.ring_stiffness_n_per_m()},
               {"link_solve_max_sweeps", c.net().max_sweeps()},

@@ -71,15 +71,25 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
   double k_link = cfg.link_stiffness_n_per_m;
   if (k_link == 0.0) k_link = (dt_unit_k / (kLinkStepFactor * dem_step_s)) * (dt_unit_k / (kLinkStepFactor * dem_step_s));
   const std::size_t nn = net_.nodes();
-  double m_min = 1e300;
   node_mass_kg_.resize(nn);
-  for (std::size_t i = 0; i < nn; ++i) {
-    node_mass_kg_[i] = net_.node_mass_kg(static_cast<std::uint32_t>(i));
-    m_min = std::min(m_min, node_mass_kg_[i]);
-  }
+  for (std::size_t i = 0; i < nn; ++i) node_mass_kg_[i] = net_.node_mass_kg(static_cast<std::uint32_t>(i));
   link_stiffness_n_per_m_ = rigid_ ? 0.0 : k_link;
-  const double c_link = rigid_ ? 0.0 : cfg.link_damping_ratio * 2.0 * std::sqrt(k_link * m_min / 2.0);
-  net_.set_link_law(link_stiffness_n_per_m_, c_link);
+  // Kelvin-Voigt links: the dashpot is the stiffness times the mail's
+  // relaxation time, whatever the mesh (wheel_config.hpp).
+  const double tau_s = cfg.link_relaxation_time_s;
+  net_.set_link_law(link_stiffness_n_per_m_, link_stiffness_n_per_m_ * tau_s);
+  // The damping ratio that tau gives each link's two-node mode,
+  // c / (2 sqrt(k m_red)): reported, since it does follow the mesh.
+  auto note_ratio = [&](const ChainmailLink& L, double k_l, double c_l) {
+    const double ma = node_mass_kg_[L.a], mb = node_mass_kg_[L.b];
+    const double m_red = net_.is_fixed(L.a) ? mb : net_.is_fixed(L.b) ? ma : ma * mb / (ma + mb);
+    const double zeta = k_l > 0.0 ? c_l / (2.0 * std::sqrt(k_l * m_red)) : 0.0;
+    applied_ratio_.min = std::min(applied_ratio_.min, zeta);
+    applied_ratio_.max = std::max(applied_ratio_.max, zeta);
+    applied_ratio_.mean += zeta / static_cast<double>(net_.links().size());
+  };
+  if (!rigid_ && cfg.link_law == LinkLaw::step_limited)
+    for (const ChainmailLink& L : net_.links()) note_ratio(L, k_link, k_link * tau_s);
   if (!rigid_ && cfg.link_law == LinkLaw::ring_geometry) {
     const double k_ring = ring_axial_stiffness_n_per_m(mats.material(carcass_material).youngs_modulus_pa,
                                                        cfg.ring_inner_diameter_m, cfg.ring_wire_diameter_m);
@@ -89,9 +99,8 @@ Carcass::Carcass(const CarcassMesh& mesh, const CarcassConfig& cfg, double rim_r
     for (std::size_t l = 0; l < k.size(); ++l) {
       const ChainmailLink& L = net_.links()[l];
       k[l] = k_ring * width[l] / L.rest_length_m;
-      const double ma = node_mass_kg_[L.a], mb = node_mass_kg_[L.b];
-      const double m_red = net_.is_fixed(L.a) ? mb : net_.is_fixed(L.b) ? ma : ma * mb / (ma + mb);
-      c[l] = cfg.link_damping_ratio * 2.0 * std::sqrt(k[l] * m_red);
+      c[l] = k[l] * tau_s;
+      note_ratio(L, k[l], c[l]);
       k_sum += k[l];
     }
     link_stiffness_n_per_m_ = k_sum / static_cast<double>(k.size());  // reported: the mean

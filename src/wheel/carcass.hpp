@@ -85,6 +85,10 @@ public:
   // The taut links' stiffness (their mean for ring_geometry), and the ring's (0 for step_limited).
   double link_stiffness_n_per_m() const { return link_stiffness_n_per_m_; }
   double ring_stiffness_n_per_m() const { return ring_stiffness_n_per_m_; }
+  // The damping ratio of each link's two-node mode that the relaxation time
+  // gives (c / (2 sqrt(k m_red)); zeros for the rigid model).
+  struct RatioRange { double min = 1e300, mean = 0, max = 0; };
+  RatioRange link_damping_ratio_applied() const { return rigid_ ? RatioRange{0, 0, 0} : applied_ratio_; }
   const ChainmailNet& net() const { return net_; }
   double total_mass_kg() const { return net_.total_mass_kg(); }
   double bead_mass_kg() const { return bead_mass_kg_; }          // lumped into the rim
@@ -132,6 +136,7 @@ private:
   k::Vec3 gravity_mps2_;
   double dem_step_s_;
   double link_stiffness_n_per_m_ = 0, ring_stiffness_n_per_m_ = 0;
+  RatioRange applied_ratio_;
   double bead_mass_kg_ = 0, bead_inertia_kgm2_ = 0;
   // The rim's pose at the state being evaluated (read by the contact hook).
   RimPose sub_pose_;

@@ -104,6 +104,16 @@ void ChainmailNet::solve_compliant_links(double dt_s) {
     if (!fixed_[i]) v_[i] += (1.0 / dt_s) * (x_[i] - predicted[i]);
 }
 
+ChainmailNet::LinkStretch ChainmailNet::largest_stretch() const {
+  LinkStretch out;
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    const ChainmailLink& L = links_[l];
+    const double e = (k::norm(x_[L.b] - x_[L.a]) - L.rest_length_m) / L.rest_length_m;
+    if (e > out.strain || l == 0) out = {e, l};
+  }
+  return out;
+}
+
 double ChainmailNet::stable_step_s() const {
   if (compliant_) return 1e300;
   std::vector<double> row(x_.size(), 0.0);

@@ -46,6 +46,10 @@ public:
   int max_sweeps() const { return max_sweeps_seen_; }
   double max_residual() const { return max_residual_seen_; }
   double max_link_strain() const { return max_strain_seen_; }
+  // The link stretched most beyond its rest length now, by geometry:
+  // (|x_b - x_a| - L) / L (negative when every link is slack), and which.
+  struct LinkStretch { double strain = -1; std::size_t link = 0; };
+  LinkStretch largest_stretch() const;
 
   // One velocity Verlet step under gravity (and the external forces set with
   // set_external_force, e.g. from sphere contacts): first_half (half kick

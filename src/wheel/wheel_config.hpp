@@ -55,9 +55,17 @@ struct CarcassConfig {
   // the stiffest for which the net alone is stable at 4 DEM steps
   // (carcass.cpp), a numerical choice kept to compare with earlier results.
   double link_stiffness_n_per_m = 0.0;
-  // Link dashpot as a fraction of the critical damping of two nodes on one
-  // link, 2 sqrt(k m / 2): the rings' rattle and friction, ASSUMED.
-  double link_damping_ratio = 0.2;
+  // Link dashpot as a Kelvin-Voigt relaxation time: each taut link's dashpot
+  // is c = k tau (N s/m), a property of the mail (the rings' rattle and
+  // friction, ASSUMED), so the net's membrane viscosity k_ring tau does not
+  // follow the mesh. (A damping ratio of each link's two-node mode, the old
+  // link_damping_ratio, made the dashpot scale with the node mass, i.e.
+  // with the mesh size: twice as coarse, twice the damping.) 10 us gives the
+  // full-scale mesh of configs/rdt (64 x 24) a mean applied ratio of 0.20,
+  // the old value (0.14-0.30 over its links; summary.json
+  // carcass.link_damping_ratio_applied), and the 32 x 12 mesh of small.yaml
+  // 0.098.
+  double link_relaxation_time_s = 1.0e-5;
   LinkLaw link_law = LinkLaw::ring_geometry;
   // The rings (link_law ring_geometry): 4 mm rings (brief, thesis 1.4);
   // ASSUMED 0.8 mm wire, the gauge that a 4-in-1 weave of 4 mm rings of

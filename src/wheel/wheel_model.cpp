@@ -221,9 +221,13 @@ WheelModel build_wheel(const WheelRunConfig& cfg, const RimPose& start) {
     throw InputError(cfg.source_file, "carcass.link_stiffness_n_per_m",
                      format_number(cfg.carcass.link_stiffness_n_per_m), e.what());
   }
-  if (chainmail) {  // the deformable mesh starts where the net's nodes are
+  if (chainmail) {  // the deformable mesh starts where the net's nodes are, with their masses
     walls[1].vertices_m = out.carcass->positions();
     walls[1].vertex_velocities_mps = out.carcass->velocities();
+    const ChainmailNet& net = out.carcass->net();
+    walls[1].vertex_inverse_mass_per_kg.resize(net.nodes());
+    for (std::uint32_t node = 0; node < net.nodes(); ++node)
+      walls[1].vertex_inverse_mass_per_kg[node] = net.is_fixed(node) ? 0.0 : 1.0 / net.node_mass_kg(node);
   }
 
   SimulationParams sp;

@@ -19,10 +19,14 @@ namespace pfw::analytic {
 // located by linear interpolation of the last step. The singular x^(1/4) at
 // the start limits RK4 to low order there; h = 1e-4 gives e to ~1e-6
 // (tests/kernels/test_restitution_calibration.cpp checks against halving h).
-inline double damped_hertz_restitution(double g, double h = 1e-4) {
-  auto acc = [g](double x, double v) {
+// limited: the force is floored at zero (contact.limit_damping): it never
+// pulls the bodies together (x'' <= 0), so late in the rebound, where the
+// dashpot would outpull the spring, they coast apart.
+inline double damped_hertz_restitution(double g, double h = 1e-4, bool limited = false) {
+  auto acc = [g, limited](double x, double v) {
     const double xp = x > 0.0 ? x : 0.0;
-    return -xp * std::sqrt(xp) - g * std::sqrt(std::sqrt(xp)) * v;
+    const double a = -xp * std::sqrt(xp) - g * std::sqrt(std::sqrt(xp)) * v;
+    return limited && a > 0.0 ? 0.0 : a;
   };
   double x = 0.0, v = 1.0;
   for (int i = 0; i < 10000000; ++i) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "analytic/damped_hertz.hpp"
 #include "analytic/hertz_analytic.hpp"
@@ -15,20 +16,22 @@ constexpr double kR = 0.00635;  // the wheel's sphere: d = 12.7 mm
 
 // Two equal spheres approaching head-on at relative speed v; returns the
 // measured peak force, contact duration and rebound speed ratio.
-struct ImpactResult { double peak_force_n, contact_time_s, restitution; };
+// max_pull_n: the largest force pulling the two together (0 if none).
+struct ImpactResult { double peak_force_n, contact_time_s, restitution, max_pull_n; };
 
-ImpactResult head_on(double v_rel, const MaterialConfig& mat, double steps_per_contact) {
+ImpactResult head_on(double v_rel, const MaterialConfig& mat, double steps_per_contact, bool limit_damping = false) {
   const double m = mat.density_kg_per_m3 * 4.0 / 3.0 * units::kPi * kR * kR * kR;
   const double ee = analytic::e_eff(mat.youngs_modulus_pa, mat.poisson_ratio, mat.youngs_modulus_pa, mat.poisson_ratio);
   const analytic::HertzImpact h{0.5 * m, 0.5 * kR, ee, v_rel};
   SceneSpec s;
   s.mat = mat;
+  s.contact.limit_damping = limit_damping;
   const double gap = 0.2 * kR;
   s.spheres = {{{-kR - gap / 2, 0, 0}, {0.5 * v_rel, 0, 0}, {}}, {{kR + gap / 2, 0, 0}, {-0.5 * v_rel, 0, 0}, {}}};
   s.dt_s = h.contact_time_s() / steps_per_contact;
   s.skin_m = 0.5 * kR;
   auto sim = build(s);
-  ImpactResult r{0, 0, 0};
+  ImpactResult r{0, 0, 0, 0};
   int contact_steps = 0;
   bool touched = false;
   for (int it = 0; it < 100000; ++it) {
@@ -39,6 +42,7 @@ ImpactResult head_on(double v_rel, const MaterialConfig& mat, double steps_per_c
       ++contact_steps;
       const auto& p = sim->particles();
       r.peak_force_n = std::max(r.peak_force_n, std::fabs(p.fx_n[slot_of(p, 1)]));
+      r.max_pull_n = std::max(r.max_pull_n, p.fx_n[slot_of(p, 1)]);  // sphere 1 is on the -x side
     } else if (touched) {
       break;
     }
@@ -78,6 +82,34 @@ TEST(Restitution, RecoveredForThreeValues) {
       // issue's bound.
       const ImpactResult r = head_on(v, material(e, 0.0), 200.0);
       EXPECT_NEAR(r.restitution / e, 1.0, 0.02) << "e = " << e << ", v = " << v;
+    }
+  }
+}
+
+// contact.limit_damping: the normal force is floored at zero. Tsuji's form
+// pulls a parting contact together at its end (its dashpot outpulls the
+// spring as the overlap vanishes); floored, it never pulls and, with Tsuji's
+// beta, would rebound above e (the oracle: 0.3 -> 0.397, 0.6 -> 0.632,
+// 0.9 -> 0.902). pfwheel solves beta for the floored law
+// (k::limited_tsuji_beta), so the configured e is what a head-on impact
+// gives either way: checked against the independent oracle (its own RK4 at
+// half the step: 1e-4 bounds the two integrations' difference and the
+// bisection's) and in the DEM at two speeds, to the 2 % of the test above
+// (its 0.5 % half-step error at 200 steps per contact).
+TEST(Restitution, LimitedDampingNeverPullsAndKeepsTheConfiguredRestitution) {
+  for (double e : {0.3, 0.6, 0.9}) {
+    const double tsuji = k::tsuji_beta(e), limited = k::limited_tsuji_beta(e);
+    EXPECT_GT(analytic::damped_hertz_restitution(std::sqrt(5.0) * -tsuji, 1e-4, true), e + 0.001) << e;
+    EXPECT_NEAR(analytic::damped_hertz_restitution(std::sqrt(5.0) * -limited, 1e-4, true), e, 1e-4) << e;
+    EXPECT_LT(limited, tsuji) << e;  // more damping while it acts, none at the end
+    for (double v : {0.5, 4.0}) {
+      const ImpactResult whole = head_on(v, material(e, 0.0), 200.0, false);
+      const ImpactResult floored = head_on(v, material(e, 0.0), 200.0, true);
+      EXPECT_GT(whole.max_pull_n, 0.0) << "e = " << e << ", v = " << v << ": Tsuji's form pulls at the end";
+      EXPECT_EQ(floored.max_pull_n, 0.0) << "e = " << e << ", v = " << v;
+      EXPECT_NEAR(floored.restitution / e, 1.0, 0.02) << "e = " << e << ", v = " << v;
+      std::printf("e %.1f, v %.1f m/s: whole %.4f, floored %.4f (beta %.4f, floored %.4f), pull %.3g N\n", e, v,
+                  whole.restitution, floored.restitution, tsuji, limited, whole.max_pull_n);
     }
   }
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "common/units.hpp"
 #include "core/test_scenes.hpp"
@@ -91,6 +92,103 @@ TEST(DeformableWall, VertexForcesAddUpToTheWallLoad) {
   // to it, to round-off of the sums (1e-12 of the load).
   ASSERT_GT(k::norm(defo.load_n), 0.0);
   EXPECT_LT(k::norm(defo.node_force_sum_n - defo.load_n), 1e-12 * k::norm(defo.load_n) + 1e-15);
+}
+
+// Normal restitution, -v_n after / v_n before, of a sphere (radius 6.35 mm,
+// no gravity) at 0.5 m/s against a free deformable triangle whose three
+// vertices each weigh vertex_mass_kg, struck at its centroid (weights 1/3,
+// so the struck point weighs 3 vertex masses). The test integrates the
+// vertices as the carcass does its nodes: half kick, drift, the DEM step,
+// half kick with the forces it handed back.
+double restitution_on_free_triangle(double e, double vertex_mass_kg, bool with_masses) {
+  const double r = 0.00635, side = 0.06, v0 = 0.5;
+  SceneSpec s;
+  s.mat = material(e, 0.0);
+  s.spheres.push_back({{0, 0, r + 0.0005}, {0, 0, -v0}, {}});
+  auto base = build(s);
+  Wall tri;
+  tri.name = "triangle";
+  tri.kind = WallKind::mesh;
+  const double h = side * std::sqrt(3.0) / 2.0;  // centroid at the origin
+  tri.vertices0_m = {{-side / 2, -h / 3, 0}, {side / 2, -h / 3, 0}, {0, 2 * h / 3, 0}};
+  tri.triangles = {{0, 1, 2}};
+  tri.vertices_m = tri.vertices0_m;
+  tri.vertex_velocities_mps.assign(3, {});
+  tri.motion.driven = true;
+  tri.motion.axis = {0, 0, 1};
+  tri.deformable = true;
+  if (with_masses) tri.vertex_inverse_mass_per_kg.assign(3, 1.0 / vertex_mass_kg);
+  MaterialTable mats({s.mat}, s.contact);
+  SimulationParams sp;
+  sp.step_s = base->step_s();
+  sp.skin_m = s.skin_m;
+  Simulation sim(base->particles(), {tri}, mats, sp);
+  std::vector<k::Vec3> x = tri.vertices0_m, v(3), f(3);
+  const double dt = sp.step_s;
+  bool touched = false;
+  for (int n = 0; n < 200000; ++n) {
+    for (int i = 0; i < 3; ++i) {
+      v[static_cast<std::size_t>(i)] += (0.5 * dt / vertex_mass_kg) * f[static_cast<std::size_t>(i)];
+      x[static_cast<std::size_t>(i)] += dt * v[static_cast<std::size_t>(i)];
+    }
+    sim.set_mesh_nodes(0, x, v);
+    sim.step();
+    f = sim.mesh_node_forces(0);
+    for (int i = 0; i < 3; ++i) v[static_cast<std::size_t>(i)] += (0.5 * dt / vertex_mass_kg) * f[static_cast<std::size_t>(i)];
+    const bool touching = k::norm(f[0]) > 0.0;
+    if (touched && !touching) break;
+    touched = touched || touching;
+  }
+  EXPECT_TRUE(touched);
+  const double v_sphere = sim.particles().vz_mps[0], v_tri = (v[0].z + v[1].z + v[2].z) / 3.0;
+  return (v_sphere - v_tri) / v0;
+}
+
+// Two equal spheres of that kind meeting head-on at 0.5 m/s: the same
+// two-body problem (reduced mass m / 2) as the sphere on a triangle of total
+// mass m.
+double restitution_of_two_spheres(double e) {
+  const double r = 0.00635, v0 = 0.5;
+  SceneSpec s;
+  s.mat = material(e, 0.0);
+  s.spheres.push_back({{0, 0, r + 0.0002}, {0, 0, -0.5 * v0}, {}});
+  s.spheres.push_back({{0, 0, -r - 0.0002}, {0, 0, 0.5 * v0}, {}});
+  auto sim = build(s);
+  bool touched = false;
+  for (int n = 0; n < 200000; ++n) {
+    sim->step();
+    const bool touching = sim->particles().z_m[0] - sim->particles().z_m[1] < 2 * r;
+    if (touched && !touching) break;
+    touched = touched || touching;
+  }
+  EXPECT_TRUE(touched);
+  return (sim->particles().vz_mps[0] - sim->particles().vz_mps[1]) / v0;
+}
+
+// A sphere on the carcass meets the inertia of the mesh point it touches:
+// the contact's damping (Tsuji's, from the restitution e for a two-body
+// collision of reduced mass m*) must take m* = m M / (m + M), M the point's
+// apparent mass, as a sphere-sphere contact takes it. Then the sphere on a
+// free triangle of its own mass rebounds as two equal spheres do. With the
+// sphere's mass alone (the wall as if infinitely heavy, as before
+// 2026-12-20) the damping is sqrt(2) too large and the rebound too slow.
+TEST(DeformableWall, ASphereOnALightMeshReboundsWithTheReducedMass) {
+  const double e = 0.5;
+  const double m = 900.0 * 4.0 / 3.0 * units::kPi * std::pow(0.00635, 3);
+  const double pair = restitution_of_two_spheres(e);
+  const double tri = restitution_on_free_triangle(e, m / 3.0, true);
+  const double heavy = restitution_on_free_triangle(e, m / 3.0, false);
+  std::printf("restitution: two spheres %.4f, sphere on a triangle of its mass %.4f (%.4f with the sphere's mass "
+              "alone)\n", pair, tri, heavy);
+  // Both step at 0.15 T_R; the triangle's vertices are integrated as the
+  // carcass's nodes, a half kick apart from the sphere's Verlet. Measured
+  // (2026-12-20): 0.5010 and 0.5044 at 0.15 T_R, 0.4991 and 0.4953 at
+  // 0.075 T_R: the coupling and the contact's last step move e by under
+  // 0.4 %, so 1 % bounds them and still tells 0.50 from the 0.37 that the
+  // sqrt(2) damping gives.
+  EXPECT_NEAR(pair, e, 0.01);
+  EXPECT_NEAR(tri, pair, 0.01);
+  EXPECT_LT(heavy, pair - 0.08);
 }
 
 }  // namespace

@@ -62,6 +62,8 @@ if(PFW_CLI_RUN_READY)
   # Drop test configs (wheel_test:), through the same loader rules.
   pfw_bad_config(wheel_bad_model wheel_bad_model.yaml
                  "carcass.model: value 'chainmale': must be one of rigid, chainmail")
+  pfw_bad_config(wheel_retired_key wheel_retired_key.yaml
+                 "carcass.link_damping_ratio: retired key: a ratio of each link's two-node mode made the dashpot follow the mesh size")
   pfw_bad_config(wheel_unknown_key ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml
                  "--set wheel_test.rmp=44: no key 'wheel_test.rmp' in the config schema" "wheel_test.rmp=44")
   pfw_bad_config(wheel_fill_too_full ${PROJECT_SOURCE_DIR}/configs/rdt/small.yaml

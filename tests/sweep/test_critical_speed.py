@@ -119,7 +119,10 @@ def test_the_charge_scales_with_gravity_as_davis_predicts(tmp_path):
     every fill and Fr, co-rotating fractions within 0.15. The critical speed
     from the co-rotating crossing then scales with exponent 1/2 within its
     own bracket uncertainty."""
-    froudes = (0.15, 0.3, 0.9)
+    # 0.08 as well: the co-rotating fraction at 0.15 lies near the 0.5 of the
+    # criterion (0.40 on Earth, 0.52 on the Moon, 2026-12-20), so the grid
+    # must reach below it for both crossings to be bracketed.
+    froudes = (0.08, 0.15, 0.3, 0.9)
     gravities = {"moon": 1.62, "earth": 9.81}
     pts = ""
     for g in gravities.values():

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <vector>
 
@@ -70,6 +71,95 @@ TEST(LinkLaw, TheLinksStandForTheSameSheetOnAnyMesh) {
     EXPECT_GT((*e)[1] / (*e)[2], 3.5);
     EXPECT_LT((*e)[1], 0.005);
   }
+}
+
+}  // namespace
+}  // namespace pfw::wheel
+
+namespace pfw::wheel {
+namespace {
+
+// A taut strip of mail (width 10 mm, 0.1 m between two clamps, 1 % over its
+// rest length) in N links of the ring law (k = k_ring w / L, node mass the
+// areal density's), released in its first longitudinal mode; returns the
+// mode's decay rate, 1/s, from the peaks of the middle node's displacement.
+// dashpot(k, m_red) gives each link's dashpot, N s/m.
+template <class Dashpot>
+double strip_mode_decay_per_s(int n, double dt_s, Dashpot dashpot) {
+  const double k_ring = 1.8868e6, width = 0.01, length = 0.1, areal = 5.0;  // the configs' mail
+  const double seg = length / n, k = k_ring * width / seg, m = areal * width * seg;
+  const double amp = 0.002 * length;  // strain swing 0.6 %: inside the 1 % pre-stretch, so no link goes slack
+  ChainmailNet net;
+  for (int i = 0; i <= n; ++i) {
+    const double x = 1.01 * seg * i;
+    const bool clamp = i == 0 || i == n;
+    net.add_node({x + (clamp ? 0.0 : amp * std::sin(3.141592653589793 * i / n)), 0, 0}, m, clamp);
+  }
+  std::vector<double> ks, cs;
+  for (int i = 0; i < n; ++i) {
+    net.add_link(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), seg);
+    ks.push_back(k);
+    cs.push_back(dashpot(k, (i == 0 || i == n - 1) ? m : 0.5 * m));
+  }
+  net.set_compliant_links(ks, cs, 200, 1e-12);
+  const std::uint32_t mid = static_cast<std::uint32_t>(n / 2);
+  const double x_mid = 1.01 * seg * (n / 2);
+  std::vector<double> t_peak, log_peak;
+  double u_prev2 = 0, u_prev = amp;  // from the release, at rest at the peak
+  for (int s = 1; s * dt_s < 2e-3; ++s) {  // about six periods
+    net.step(dt_s, {0, 0, 0});
+    const double u = net.positions()[mid].x - x_mid;
+    if (s >= 2 && u_prev > u_prev2 && u_prev >= u && u_prev > 0) {
+      t_peak.push_back((s - 1) * dt_s);
+      log_peak.push_back(std::log(u_prev));
+    }
+    u_prev2 = u_prev;
+    u_prev = u;
+  }
+  // Least squares slope of log(peak) against time, with the release.
+  t_peak.insert(t_peak.begin(), 0.0);
+  log_peak.insert(log_peak.begin(), std::log(amp));
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  const double np = static_cast<double>(t_peak.size());
+  for (std::size_t i = 0; i < t_peak.size(); ++i) {
+    st += t_peak[i]; sl += log_peak[i]; stt += t_peak[i] * t_peak[i]; stl += t_peak[i] * log_peak[i];
+  }
+  return -(np * stl - st * sl) / (np * stt - st * st);
+}
+
+// The Kelvin-Voigt links (carcass.link_relaxation_time_s, tau): each mode of
+// the net decays at tau w^2 / 2, so the strip's first mode (w = 2 N
+// sqrt(k / m) sin(pi / 2N), which converges as the mesh refines) decays at
+// the same rate on 8 and on 16 links. A dashpot set as a damping ratio of
+// each link's two-node mode (the retired link_damping_ratio) halves the rate
+// when the mesh halves: the contrast, asserted so that this test can tell
+// the two apart.
+TEST(LinkLaw, KelvinVoigtLinksDampTheSheetTheSameOnAnyMesh) {
+  const double tau = 1.0e-5, dt = tau / 100;
+  const double k_ring = 1.8868e6, length = 0.1, areal = 5.0;
+  std::vector<double> rate, w2;
+  for (int n : {8, 16}) {
+    const double w = 2.0 * n * std::sqrt(k_ring / areal) / length * std::sin(3.141592653589793 / (2.0 * n));
+    const double measured = strip_mode_decay_per_s(n, dt, [&](double k, double) { return k * tau; });
+    // The implicit solve adds w^2 dt / 2 (backward Euler's damping, the test
+    // above), 1 % at dt = tau / 100: in the expectation. 0.5 %: the peaks are
+    // found to a step (1e-7 s, 3e-4 of the 0.33 ms period) and the fit over
+    // six peaks; measured 0.02 % on both meshes (2026-12-20).
+    EXPECT_NEAR(measured, 0.5 * w * w * (tau + dt), 0.005 * 0.5 * w * w * tau) << n << " links";
+    w2.push_back(w * w);
+    rate.push_back(measured);
+    std::printf("%d links: decay %.5g 1/s, tau w^2 / 2 (+ the solve's w^2 dt / 2) %.5g 1/s\n", n, measured,
+                0.5 * w * w * (tau + dt));
+  }
+  // The same rate on both meshes but for the discretisation of w, which
+  // the coarse mesh has 0.96 % low in w^2: the ratio of the rates is that of
+  // the w^2 (to the 0.5 % of each fit), and within 1.5 % of 1.
+  EXPECT_NEAR(rate[1] / rate[0], w2[1] / w2[0], 0.005);
+  EXPECT_NEAR(rate[1] / rate[0], 1.0, 0.015);
+  const auto ratio_law = [](double k, double m_red) { return 2.0 * 0.2 * std::sqrt(k * m_red); };
+  const double coarse = strip_mode_decay_per_s(8, dt, ratio_law), fine = strip_mode_decay_per_s(16, dt, ratio_law);
+  std::printf("damping ratio per link: decay %.5g 1/s on 8 links, %.5g 1/s on 16\n", coarse, fine);
+  EXPECT_LT(fine / coarse, 0.6) << "a damping ratio per link follows the mesh (expected about 1/2)";
 }
 
 }  // namespace

@@ -27,6 +27,11 @@ struct ContactCoeffs {
   // gamma_t / gamma_n = (beta_t / beta_n) sqrt(S_t / S_n) = factor sqrt(4 G*/E*),
   // a constant of the material pair (materials.cpp): saves a sqrt per contact.
   double tangential_damping_ratio;
+  // Floor of the signed normal force, N: -infinity lets the dashpot pull
+  // the spheres together as they part (Tsuji's form, LAMMPS's and
+  // LIGGGHTS's default); 0 keeps the contact from ever pulling (LAMMPS
+  // pair granular `limit_damping`; contact.limit_damping).
+  double min_normal_force_n;
 };
 
 // History carried by a contact from step to step.
@@ -67,9 +72,13 @@ PFW_HD PFW_INLINE ContactOut contact_response(const ContactGeom& g, Vec3 v_rel, 
   const double s_n = hertz_stiffness_from_radius_n_per_m(a, c.e_eff_pa);
   const double gamma_n = damping_coefficient_ns_per_m(c.beta_n, s_n, c.m_eff_kg);
   const double f_el = hertz_force_from_radius_n(a, d, c.e_eff_pa);
-  const double f_n = f_el - gamma_n * vn;  // signed: > 0 pushes i away from j
+  const double f_free = f_el - gamma_n * vn;  // signed: > 0 pushes i away from j
+  const bool floored = f_free < c.min_normal_force_n;
+  const double f_n = floored ? c.min_normal_force_n : f_free;
   o.elastic_normal_j = hertz_energy_from_radius_j(a, d, c.e_eff_pa);
-  o.dissipated_normal_j = gamma_n * vn * vn * dt_s;
+  // What the dashpot takes: gamma vn^2 dt, or, floored, the work of the
+  // force it could not apply, (f_el - f_n) vn dt.
+  o.dissipated_normal_j = (floored ? (f_el - f_n) * vn : gamma_n * vn * vn) * dt_s;
 
   const double s_t = mindlin_stiffness_from_radius_n_per_m(a, c.g_eff_pa);
   const double gamma_t = c.tangential_damping_ratio * gamma_n;

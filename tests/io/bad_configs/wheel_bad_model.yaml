@@ -28,7 +28,7 @@ carcass:
   segments_meridian: 12
   areal_density_kg_per_m2: 5.0  # ASSUMED
   link_stiffness_n_per_m: 0     # 0: the stiffest stable at the step
-  link_damping_ratio: 0.2
+  link_relaxation_time_s: 1.0e-5
   node_contact_radius_m: 0.002
 rim: {radius_m: 0.127, material: aluminium}
 fill:
