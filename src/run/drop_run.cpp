@@ -34,12 +34,28 @@ std::vector<double> sensor_row(const wheel::SensorSample& s) {
 // (kinetic, elastic, dissipated), and the relative gap.
 // e0: at the run's start (t = 0, or the spun-up state an ensemble's drop
 // starts from): the running integrals count from there.
+struct BalanceTerms {
+  double motor_j, dissipated_j, stiffness_j, input_j, output_j;
+  // Everything the balance adds, each taken positive: the energy the run has
+  // handled (the energy guard's scale).
+  double handled_j;
+};
+BalanceTerms balance_terms(const wheel::SystemEnergy& e0, const wheel::SystemEnergy& e) {
+  BalanceTerms b{};
+  b.motor_j = e.motor_work_j - e0.motor_work_j;
+  b.dissipated_j = e.dissipated_j - e0.dissipated_j;
+  b.stiffness_j = e.stiffness_work_j - e0.stiffness_work_j;
+  b.input_j = e0.kinetic_j + e0.elastic_j + b.motor_j + (e0.potential_j - e.potential_j);
+  b.output_j = e.kinetic_j + e.elastic_j + b.dissipated_j - b.stiffness_j;
+  b.handled_j = std::fabs(e0.kinetic_j) + std::fabs(e0.elastic_j) + std::fabs(b.motor_j) +
+                std::fabs(e0.potential_j - e.potential_j) + std::fabs(e.kinetic_j) + std::fabs(e.elastic_j) +
+                std::fabs(b.dissipated_j) + std::fabs(b.stiffness_j);
+  return b;
+}
+
 nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::SystemEnergy& e) {
-  const double motor_j = e.motor_work_j - e0.motor_work_j;
-  const double dissipated_j = e.dissipated_j - e0.dissipated_j;
-  const double stiffness_j = e.stiffness_work_j - e0.stiffness_work_j;
-  const double input = e0.kinetic_j + e0.elastic_j + motor_j + (e0.potential_j - e.potential_j);
-  const double output = e.kinetic_j + e.elastic_j + dissipated_j - stiffness_j;
+  const BalanceTerms b = balance_terms(e0, e);
+  const double motor_j = b.motor_j, stiffness_j = b.stiffness_j, input = b.input_j, output = b.output_j;
   return {{"input_j", input},
           {"output_j", output},
           {"relative_error", input != 0.0 ? (output - input) / std::fabs(input) : 0.0},
@@ -51,6 +67,14 @@ nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::System
           {"dissipated_carcass_j", e.dissipated_carcass_j - e0.dissipated_carcass_j},
           {"stiffness_work_j", stiffness_j}};
 }
+
+// The link guard's bound on a carcass link's stretch, (length - rest) / rest.
+// Taut, the mail is near-inextensible: the rings' own elasticity stretches a
+// link by at most 0.54 % in any run measured (carcass.max_link_strain,
+// small.yaml; 0.2 % at full scale), and a 4 mm ring of 0.8 mm wire yields
+// at about 0.4 % (Roark's ring at 500 MPa). Ten times the most seen means
+// the net is torn, not loaded.
+constexpr double kMaxLinkStrain = 0.05;
 
 // The drop test stepped through its sequence; its series are the DEM's and
 // the wheel's, its snapshot also flushes the sensor rows gathered since.
@@ -106,7 +130,21 @@ public:
       if (!std::isfinite(x[n].x + x[n].y + x[n].z + v[n].x + v[n].y + v[n].z))
         return "carcass node " + std::to_string(n) +
                ": its state is not finite: a contact of the node (pad, rim, spheres) too stiff for the step";
+    if (const auto s = drop_.carcass().net().largest_stretch(); s.strain > kMaxLinkStrain) {
+      const wheel::ChainmailLink& L = drop_.carcass().net().links()[s.link];
+      return "carcass link " + std::to_string(s.link) + " (nodes " + std::to_string(L.a) + "-" + std::to_string(L.b) +
+             ") is stretched by " + std::to_string(100.0 * s.strain) + " % (the bound is " +
+             std::to_string(100.0 * kMaxLinkStrain) +
+             " %): the taut mail is near-inextensible, so the link solve has not held it (raise "
+             "carcass.link_solve_max_sweeps), the links are far too soft (link_law step_limited with a low "
+             "carcass.link_stiffness_n_per_m), or a contact of the net (spheres, pad, rim) too stiff for the "
+             "step or a wall moving too fast tears it";
+    }
     return {};
+  }
+  std::string energy_growth() const override {
+    const BalanceTerms b = balance_terms(e0_, drop_.energy());
+    return energy_growth_message(b.output_j - b.input_j, b.handled_j);
   }
   const wheel::SystemEnergy& start_energy() const { return e0_; }
 

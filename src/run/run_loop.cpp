@@ -65,6 +65,15 @@ std::string unstable_status(const SteppedRun& run, const std::string& what, cons
 
 }  // namespace
 
+std::string energy_growth_message(double created_j, double handled_j) {
+  if (!(created_j > kEnergyGrowthBound * handled_j) && std::isfinite(created_j)) return {};
+  return "the run has created " + std::to_string(created_j) + " J, " +
+         std::to_string(100.0 * created_j / handled_j) + " % of the " + std::to_string(handled_j) +
+         " J it has handled (the bound is " + std::to_string(100.0 * kEnergyGrowthBound) +
+         " %): the integration is unstable, so the step is too long for a contact's stiffness (against the "
+         "Rayleigh limit) or a wall moves too fast for it";
+}
+
 LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig& output, bool quiet,
                      const CheckpointPlan& plan, const std::optional<std::string>& resumed_loop_state) {
   install_stop_handlers();
@@ -111,6 +120,10 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
       if (s % series_every == 0) {
         run.write_series(writer);
         loop.last_series = s;
+        if (std::string what = run.energy_growth(); !what.empty()) {
+          out.status = unstable_status(run, what, plan, loop);
+          break;
+        }
       }
       // The last snapshot is written once, after the loop.
       const std::int64_t every = run.dense_snapshots() ? std::max<std::int64_t>(1, snapshot_every / 8) : snapshot_every;

@@ -28,6 +28,11 @@ public:
   // The instability guard: non-empty when the state has broken down (what,
   // where and the likely cause); checked after every step.
   virtual std::string instability() const { return {}; }
+  // The energy guard: non-empty when the run has made energy (its balance's
+  // residual above kEnergyGrowthBound of the energy it has handled,
+  // energy_growth_message); checked at every series row, where the energy
+  // is computed anyway.
+  virtual std::string energy_growth() const { return {}; }
   // True while the run wants snapshots 8 times as often (a drop test's
   // impact, so that the carcass is seen deform); a function of the state, so
   // a resumed run writes the same snapshots.
@@ -43,6 +48,20 @@ public:
   // before the loop starts.
   virtual void save_state(state::Writer& w) const = 0;
 };
+
+// The energy guard's bound: a run that has created more than this fraction
+// of the energy it has handled (what it started with, took in and gave out,
+// each taken positive: handled_j) is unstable. Sound runs create a little,
+// first order in the step (velocity Verlet's dissipation sees half-step
+// velocities): configs/drum_small.yaml over 0.5 s creates 0.86 % at its
+// 0.15 T_R, 1.9 % at 0.3 T_R, 4.4 % at 0.5 T_R, and then 22.6 % at 0.8 T_R,
+// where the step no longer resolves the contacts (measured 2026-12-20); the
+// drop tests' balance stays under 1 %. 10 % is ten times the configs' error
+// and stops the run whose integration breaks down before any other guard.
+constexpr double kEnergyGrowthBound = 0.10;
+// Non-empty when created_j > kEnergyGrowthBound * handled_j: the figures and
+// the likely cause.
+std::string energy_growth_message(double created_j, double handled_j);
 
 // Checkpoints of a run (io/checkpoint.hpp): where, how often, and the facts
 // that let `pfwheel run --resume` rebuild the run.

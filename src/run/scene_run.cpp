@@ -37,8 +37,11 @@ namespace {
 // charge is sampled over whole revolutions of walls[0].
 class SceneSteps : public SteppedRun {
 public:
-  SceneSteps(Simulation& sim, const SceneConfig& cfg, std::int64_t total_steps, ChargeMeasures& charge)
-      : sim_(sim), cfg_(cfg), total_steps_(total_steps), charge_(charge) {
+  using StartEnergy = SceneStartEnergy;
+  SceneSteps(Simulation& sim, const SceneConfig& cfg, std::int64_t total_steps, ChargeMeasures& charge,
+             StartEnergy& e0)
+      : sim_(sim), cfg_(cfg), total_steps_(total_steps), charge_(charge), e0_(e0) {
+    if (!e0_.set) e0_ = start_energy(sim_.energy());
     const WallConfig* cyl = first_cylinder(cfg);
     if (cfg.particles.initial_solid_body_rotation && cyl && cyl->motion.start_s > 0.0) {
       start_motion_ = &cyl->motion;
@@ -56,8 +59,14 @@ public:
   void step() override {
     // The time of the state before the step is steps_done() * step_s: a
     // function of the step count, so a resumed run starts where the whole one did.
-    if (start_motion_ && sim_.steps_done() == start_step_)
+    if (start_motion_ && sim_.steps_done() == start_step_) {
+      // The kinetic energy the start gives is the run's input, not made by it.
+      const double before_j = sim_.energy().kinetic_total_j();
       give_solid_body_rotation(sim_.mutable_particles(), *start_motion_);
+      const double given_j = sim_.energy().kinetic_total_j() - before_j;
+      e0_.total_j += given_j;
+      e0_.kinetic_j += given_j;
+    }
     sim_.step();
     if (cfg_.charge_measures.enabled() && sim_.time_s() >= window_open_s_ - 1e-12 && !charge_.covers(window_s_))
       sample_charge();
@@ -70,13 +79,29 @@ public:
   void write_snapshot(io::RunWriter& w) override {
     w.write_snapshot(sim_.steps_done(), sim_.time_s(), sim_.particles(), mesh_wall_frames(sim_));
   }
-  void save_state(state::Writer& w) const override { state_fields(w, sim_, cfg_, charge_); }
-  template <class Archive, class Sim, class Charge>
-  static void state_fields(Archive& ar, Sim& sim, const SceneConfig& cfg, Charge& charge) {
+  void save_state(state::Writer& w) const override { state_fields(w, sim_, cfg_, charge_, e0_); }
+  template <class Archive, class Sim, class Charge, class Energy>
+  static void state_fields(Archive& ar, Sim& sim, const SceneConfig& cfg, Charge& charge, Energy& e0) {
     ar.object("dem", sim);
     if (cfg.charge_measures.enabled()) ar.object("charge", charge);
+    ar.field("start_total_j", e0.total_j); ar.field("start_kinetic_j", e0.kinetic_j);
+    ar.field("start_potential_j", e0.potential_j); ar.field("start_elastic_j", e0.elastic_j);
+    e0.set = true;
   }
   std::string instability() const override { return sim_.instability(); }
+  // The ledger's total (kinetic, elastic, potential, dissipated, less the
+  // walls' and the stiffness change's work) is constant in a sound run.
+  std::string energy_growth() const override {
+    const EnergyLedger e = sim_.energy();
+    const double created_j = (e.kinetic_total_j() + e.elastic_total_j() + e.potential_gravity_j +
+                              e.dissipated_total_j() - e.work_by_walls_j - e.work_by_stiffness_change_j) -
+                             e0_.total_j;
+    const double handled_j = std::fabs(e0_.kinetic_j) + std::fabs(e0_.elastic_j) +
+                             std::fabs(e.potential_gravity_j - e0_.potential_j) + std::fabs(e.kinetic_total_j()) +
+                             std::fabs(e.elastic_total_j()) + std::fabs(e.dissipated_total_j()) +
+                             std::fabs(e.work_by_walls_j) + std::fabs(e.work_by_stiffness_change_j);
+    return energy_growth_message(created_j, handled_j);
+  }
 
 private:
   // A sample every sample_every_s_ from the window's first.
@@ -94,10 +119,22 @@ private:
     });
   }
 
+  static StartEnergy start_energy(const EnergyLedger& e) {
+    StartEnergy s;
+    s.kinetic_j = e.kinetic_total_j();
+    s.potential_j = e.potential_gravity_j;
+    s.elastic_j = e.elastic_total_j();
+    s.total_j = s.kinetic_j + s.elastic_j + s.potential_j + e.dissipated_total_j() - e.work_by_walls_j -
+                e.work_by_stiffness_change_j;
+    s.set = true;
+    return s;
+  }
+
   Simulation& sim_;
   const SceneConfig& cfg_;
   std::int64_t total_steps_;
   ChargeMeasures& charge_;
+  StartEnergy& e0_;
   const WallMotionConfig* start_motion_ = nullptr;
   std::int64_t start_step_ = -1;
   double window_open_s_ = 0, window_s_ = 0, sample_every_s_ = 0;
@@ -125,7 +162,7 @@ SceneRun::SceneRun(RunRequest request)
     const std::string file = (out_ / io::kCheckpointFileName).string();
     try {
       state::Reader r(resumed_->run_state, file);
-      SceneSteps::state_fields(r, *loaded_.scene.sim, loaded_.config, charge_);
+      SceneSteps::state_fields(r, *loaded_.scene.sim, loaded_.config, charge_, start_energy_);
     } catch (const state::MismatchError& e) {
       throw InputError(file, "", "", std::string("does not fit the run it names: ") + e.what());
     }
@@ -155,7 +192,7 @@ RunResult SceneRun::execute() {
   io::RunWriter& writer = *writer_ptr;
   if (cfg.charge_measures.enabled() && !resumed_)
     charge_ = ChargeMeasures(cfg.walls.at(0).radius_m, 4.0 * min_radius_m(sim.particles()));  // 2 diameters
-  SceneSteps steps(sim, cfg, total_steps_, charge_);
+  SceneSteps steps(sim, cfg, total_steps_, charge_, start_energy_);
   const CheckpointPlan plan{out_ / io::kCheckpointFileName, cfg.output.checkpoint_every_s, "scene", cfg.source_file,
                             cfg.source_text};
   const LoopOutcome loop = run_loop(steps, writer, cfg.output, request_.quiet, plan,

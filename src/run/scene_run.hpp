@@ -34,6 +34,13 @@ struct RunResult {
   int exit_code = 0;       // kExitOk, kExitInterrupted, ...
 };
 
+// The energy guard's reference (run_loop.hpp): the scene's energy at t = 0,
+// and what the solid-body start gave it.
+struct SceneStartEnergy {
+  double total_j = 0, kinetic_j = 0, potential_j = 0, elastic_j = 0;
+  bool set = false;
+};
+
 class SceneRun {
 public:
   // Loads and builds; throws InputError on bad input (nothing written yet).
@@ -56,6 +63,7 @@ private:
   std::filesystem::path out_;
   std::int64_t total_steps_ = 0;
   ChargeMeasures charge_;  // with charge_measures (restored from a checkpoint when resumed)
+  SceneStartEnergy start_energy_;  // restored from a checkpoint when resumed
 };
 
 }  // namespace pfw::run

@@ -178,6 +178,46 @@ def test_the_instability_guard_stops_a_run_whose_state_breaks_down(tmp_path):
         assert np.all(np.isfinite(v))
 
 
+def test_the_energy_guard_stops_a_run_that_creates_energy(tmp_path):
+    """At 0.8 of the Rayleigh time (a step the loader accepts) the drum's
+    contacts are no longer resolved and the run creates energy: 22.6 % of
+    what it handles over 0.5 s, where 0.15 T_R creates 0.86 %, and no sphere
+    gets fast or deep enough for the other guards. The energy guard (10 %)
+    stops it (exit 3) with the figures, the cause and the last checkpoint;
+    the same scene at 0.15 T_R completes."""
+    out = tmp_path / "run"
+    r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", "2", "--set", "time.rayleigh_fraction=0.8",
+             "--set", "time.duration_s=0.5", "--set", "output.checkpoint_every_s=0.01"])
+    assert r.returncode == 3, r.stderr
+    status = json.loads((out / "summary.json").read_text())["status"]
+    assert status.startswith("unstable: step ") and "the run has created" in status, status
+    assert "(the bound is 10.000000 %)" in status and "Rayleigh limit" in status
+    assert "checkpoint.pfwstate" in status and status in r.stderr
+    with h5py.File(out / "run.h5") as f:
+        assert f.attrs["status"] == status
+    ok = tmp_path / "ok"
+    r = run(["run", SMALL, "--out", str(ok), "--quiet", "--threads", "2", "--set", "time.duration_s=0.5"])
+    assert r.returncode == 0, r.stderr
+
+
+def test_the_link_guard_stops_a_drop_whose_carcass_tears(tmp_path):
+    """Links of 200 N/m (step_limited, four orders below the rings' own
+    stiffness) let the carcass stretch under its own weight and the charge:
+    within a few hundred steps a link is 5 % over its rest length, ten times
+    what the mail's rings ever stretch. The run stops (exit 3) naming the
+    link, its nodes, the bound and the causes, and writes its summary."""
+    out = tmp_path / "drop"
+    drop = os.path.join(SRC, "configs", "rdt", "small.yaml")
+    r = run(["run", drop, "--out", str(out), "--quiet", "--threads", "2", "--set", "carcass.link_law=step_limited",
+             "--set", "carcass.link_stiffness_n_per_m=200"])
+    assert r.returncode == 3, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    status = s["status"]
+    assert status.startswith("unstable: step ") and "carcass link " in status and "(nodes " in status, status
+    assert "(the bound is 5.000000 %)" in status and "link_stiffness_n_per_m" in status
+    assert (out / "run.h5").exists() and not (out / "run.h5.partial").exists()
+
+
 def test_snapshot_compression_on_by_default_and_off_when_asked(tmp_path):
     # The same short run twice: gzip snapshots by default, raw with
     # output.compress_snapshots false; the data are the same, the file's
