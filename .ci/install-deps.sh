@@ -5,6 +5,7 @@ set -euo pipefail
 pkgs=(cmake make g++ git pkg-config
       libeigen3-dev libhdf5-dev hdf5-tools libbullet-dev libyaml-cpp-dev
       libcli11-dev nlohmann-json3-dev libgtest-dev libceres-dev
+      clang libomp-dev
       python3-numpy python3-scipy python3-h5py python3-matplotlib python3-pytest)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -12,6 +12,13 @@ target_link_libraries(pfw_core PUBLIC pfw_common pfw_kernels OpenMP::OpenMP_CXX)
 # The pair pass's contact-law loop is written to be vectorised
 # (pair_forces.cpp). errno and trapping math would forbid that: the loop
 # computes sqrt for every lane, and selects where the kernels branch. Neither
-# flag changes the value of any operation the code keeps.
+# flag changes the value of any operation the code keeps. (GCC spells the
+# loop vectoriser -ftree-loop-vectorize, clang -fvectorize: the fuzz and
+# tsan presets build with clang.)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(pfw_loop_vectorize "-fvectorize")
+else()
+  set(pfw_loop_vectorize "-ftree-loop-vectorize")
+endif()
 set_source_files_properties(pair_forces.cpp PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;-fno-trapping-math;-ftree-loop-vectorize")
+  "-fno-math-errno;-fno-trapping-math;${pfw_loop_vectorize}")

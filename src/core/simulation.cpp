@@ -438,8 +438,10 @@ void Simulation::particle_pass(bool kick) {
     const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
     for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
       // The wall history of the few particles at a wall is scattered through
-      // a large array: ask for it a few particles ahead.
-      if (i + kWallPrefetchAhead < n && wall_slots_used_[i + kWallPrefetchAhead]) {
+      // a large array: ask for it a few particles ahead, within this block
+      // (the next block's flags may be written by another thread meanwhile:
+      // a data race, if a harmless one, that ThreadSanitizer reported).
+      if (i + kWallPrefetchAhead < i1 && wall_slots_used_[i + kWallPrefetchAhead]) {
         const char* ahead = reinterpret_cast<const char*>(wall_slots_.data() + (i + kWallPrefetchAhead) * kWallSlots);
         __builtin_prefetch(ahead);
         __builtin_prefetch(ahead + 64);

@@ -16,8 +16,9 @@ gtest_discover_tests(pfw_core_tests PROPERTIES LABELS "core;physics" DISCOVERY_T
 # the object code (optimised GCC builds on x86-64, where the loop is compiled
 # for SSE2 and AVX2).
 find_program(PFW_OBJDUMP objdump)
+# (Not under a sanitizer: its instrumentation changes the object code.)
 if(PFW_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
-   AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+   AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME PairPass.LoopIsVectorised
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorised.sh "$<TARGET_OBJECTS:pfw_core>")
   set_tests_properties(PairPass.LoopIsVectorised PROPERTIES LABELS "core;build")

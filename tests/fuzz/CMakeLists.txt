@@ -36,6 +36,7 @@ if(NOT PFW_FUZZ)
   pfw_fuzz_replay(fuzz_record_csv pfw_ident)
   pfw_fuzz_replay(fuzz_checkpoint pfw_io)
   pfw_fuzz_replay(fuzz_stl pfw_io)
+  pfw_fuzz_replay(fuzz_lammps_data pfw_io)
   pfw_fuzz_replay(fuzz_record_h5 pfw_io)
   return()
 endif()
@@ -44,16 +45,6 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PFW_FUZZ needs clang (libFuzzer): configure with the fuzz preset "
                       "(CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
 endif()
-
-# clang does not know GCC's -ftree-loop-vectorize, which src/core/CMakeLists.txt
-# sets on pair_forces.cpp ("clang++: error: unknown argument"): the only thing
-# in the project that stops a clang build. In this (clang-only) build the same
-# source gets clang's spelling of it, -fvectorize; the proper fix belongs in
-# src/core/CMakeLists.txt (-ftree-vectorize, which both compilers accept, or a
-# compiler check).
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/pair_forces.cpp
-  DIRECTORY ${PROJECT_SOURCE_DIR}/src/core
-  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fvectorize")
 
 set(PFW_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz.<name> test fuzzes its harness for")
 set(PFW_FUZZ_RSS_LIMIT_MB 2048 CACHE STRING "libFuzzer -rss_limit_mb of the fuzz tests")
@@ -98,6 +89,7 @@ pfw_fuzzer(fuzz_sweep_file pfw_io DICT yaml.dict TIMEOUT 60)
 pfw_fuzzer(fuzz_record_csv pfw_ident)
 pfw_fuzzer(fuzz_checkpoint pfw_io)
 pfw_fuzzer(fuzz_stl pfw_io)
+pfw_fuzzer(fuzz_lammps_data pfw_io)
 # Mostly fuzzes Debian's libhdf5 1.10.8, which crashes and leaks on damaged
 # files (tests/fuzz/findings/README.md): label hdf5, so that
 # `ctest --preset fuzz -LE hdf5` can leave it out.
