@@ -3,7 +3,7 @@
 # (tests/architecture/check_module_deps.cmake) and described in
 # docs/architecture.md. The order is the data flow: a module may only use
 # modules listed before it, so there is no cycle.
-set(PFW_MODULES common kernels signal core rig wheel ident diagnose io run sweep cli)
+set(PFW_MODULES common kernels signal core rig wheel ident diagnose compare io run sweep cli)
 set(PFW_DEPS_common "")
 set(PFW_DEPS_kernels "")
 set(PFW_DEPS_signal common)
@@ -12,7 +12,8 @@ set(PFW_DEPS_rig common kernels)
 set(PFW_DEPS_wheel common kernels signal core rig)
 set(PFW_DEPS_ident common signal)
 set(PFW_DEPS_diagnose common signal ident)
+set(PFW_DEPS_compare common signal ident diagnose)
 set(PFW_DEPS_io common kernels signal core rig wheel ident)
 set(PFW_DEPS_run common kernels signal core rig wheel ident io)
 set(PFW_DEPS_sweep common io run)
-set(PFW_DEPS_cli common kernels signal core rig wheel ident diagnose io run sweep)
+set(PFW_DEPS_cli common kernels signal core rig wheel ident diagnose compare io run sweep)

@@ -6,7 +6,7 @@ target_link_libraries(pfw_common INTERFACE pfw_flags)
 add_dependencies(pfw_common pfw_version_header)
 
 # Dependencies point one way along the data flow:
-#   kernels -> core -> io -> cli ;  ident -> io -> cli ;  ident -> diagnose -> cli
+#   kernels -> core -> io -> cli ;  ident -> io -> cli ;  ident -> diagnose -> compare -> cli
 #   signal -> ident ;  signal -> wheel (its sensors' anti-alias filter)
 #   io, run -> sweep -> cli (a sweep starts `pfwheel run` processes)
 add_subdirectory(signal)
@@ -15,6 +15,7 @@ add_subdirectory(rig)
 add_subdirectory(wheel)
 add_subdirectory(ident)
 add_subdirectory(diagnose)
+add_subdirectory(compare)
 add_subdirectory(io)
 add_subdirectory(run)
 add_subdirectory(sweep)

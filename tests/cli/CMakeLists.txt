@@ -13,3 +13,8 @@ add_test(NAME cli.resume
          COMMAND ${PFW_PYTHON} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.py)
 set_tests_properties(cli.resume PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli;reliability" TIMEOUT 600)
+# pfwheel compare on synthetic records of known models (seconds).
+add_test(NAME cli.compare
+         COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_compare.py)
+set_tests_properties(cli.compare PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>;PFW_IDENT_TOOL=$<TARGET_FILE:pfw_ident_tool>" LABELS "cli" TIMEOUT 300)
