@@ -6,3 +6,7 @@ gtest_discover_tests(pfw_wheel_tests PROPERTIES LABELS "wheel;physics" DISCOVERY
 add_test(NAME wheel.link_law_two_steps
          COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/link_law_two_steps.py $<TARGET_FILE:pfwheel>)
 set_tests_properties(wheel.link_law_two_steps PROPERTIES LABELS "long;wheel;physics" TIMEOUT 1800)
+# The carcass's sag at rest at two sphere moduli, against the fill seeds' spread (about 3 minutes on 2 cores).
+add_test(NAME wheel.sag_two_moduli
+         COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sag_two_moduli.py $<TARGET_FILE:pfwheel>)
+set_tests_properties(wheel.sag_two_moduli PROPERTIES LABELS "long;wheel;physics" TIMEOUT 1800)
