@@ -63,6 +63,12 @@ json condition_json(const compare::Condition& c) {
   return j;
 }
 
+json errors_json(const compare::Comparison& r) {
+  json e = json::array();
+  for (const auto& [file, what] : r.errors) e.push_back({{"file", file}, {"error", what}});
+  return e;
+}
+
 json comparison_json(const compare::Comparison& r, const std::string& measured_file) {
   json conds = json::array(), per = json::array(), trans = json::array();
   for (const compare::Condition& c : r.conditions) {
@@ -88,7 +94,8 @@ json comparison_json(const compare::Comparison& r, const std::string& measured_f
           {"score_per_condition", per},
           {"conditions_simulated", r.conditions_simulated},
           {"transitions", trans},
-          {"unmatched", r.unmatched}};
+          {"unmatched", r.unmatched},
+          {"errors", errors_json(r)}};
 }
 
 void print_text(const compare::Comparison& r, const std::string& measured_file) {
@@ -172,10 +179,13 @@ void register_compare(CLI::App& app, int& exit_code) {
     const compare::Comparison r = compare::compare(records, measured, opt);
     if (args->json) std::cout << json_text(comparison_json(r, args->measured)) << "\n";
     else print_text(r, args->measured);
+    for (const auto& [file, what] : r.errors) std::fprintf(stderr, "pfwheel: error: %s\n", what.c_str());
     if (r.conditions_simulated == 0)
-      std::fprintf(stderr, "pfwheel compare: no record matched a measured condition (%zu record(s) read)\n",
+      std::fprintf(stderr, "pfwheel compare: no record matched a measured condition (%zu record(s) found)\n",
                    records.size());
-    exit_code = kExitOk;
+    // As `pfwheel identify` over several records: the others are compared,
+    // and a bad one makes the exit status 2.
+    exit_code = r.errors.empty() ? kExitOk : kExitBadInput;
   });
 }
 

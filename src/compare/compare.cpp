@@ -217,7 +217,13 @@ Comparison compare(const std::vector<std::filesystem::path>& records, const std:
   }
   std::vector<std::vector<Drop>> drops(out.conditions.size());
   for (const std::filesystem::path& p : records) {
-    ident::Record rec = ident::read_record_csv(p.string());
+    ident::Record rec;
+    try {
+      rec = ident::read_record_csv(p.string());
+    } catch (const InputError& e) {
+      out.errors.emplace_back(p.string(), e.what());
+      continue;
+    }
     const auto fill = rec.meta_number("fill_pct"), rpm = rec.meta_number("rpm");
     const auto status = rec.metadata.find("status");
     if (status != rec.metadata.end() && status->second != "completed") {
@@ -241,7 +247,12 @@ Comparison compare(const std::vector<std::filesystem::path>& records, const std:
     }
     Drop d;
     d.file = p.string();
-    d.ident = ident::identify(rec, opt.ident);
+    try {
+      d.ident = ident::identify(rec, opt.ident);
+    } catch (const InputError& e) {
+      out.errors.emplace_back(p.string(), e.what());
+      continue;
+    }
     d.record = std::move(rec);
     drops[hit].push_back(std::move(d));
   }

@@ -106,6 +106,9 @@ struct Comparison {
   int conditions_simulated = 0;
   std::vector<Transition> transitions;
   std::vector<std::string> unmatched;  // records of no measured condition, with why
+  // Records that could not be read or identified: (file, the InputError's
+  // message); the others are compared (as `pfwheel identify` does).
+  std::vector<std::pair<std::string, std::string>> errors;
   ident::IdentOptions ident;           // the stage the records went through
 };
 
@@ -116,8 +119,8 @@ struct CompareOptions {
   double transition_zeta = 0.3;  // between the heavy (0.8-0.9) and the light (0.03) regimes
 };
 
-// The records (read, identified) against the measured conditions. Throws
-// InputError for a record that cannot be read or identified.
+// The records (read, identified) against the measured conditions. A record
+// that cannot be read or identified is an entry of `errors`, not a throw.
 Comparison compare(const std::vector<std::filesystem::path>& records, const std::vector<MeasuredCondition>& measured,
                    const CompareOptions& opt);
 

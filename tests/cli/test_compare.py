@@ -112,6 +112,18 @@ def test_bad_input_names_the_file_line_and_rule(tmp_path, sweep):
     empty.mkdir()
     r = compare([str(empty)])
     assert r.returncode == 2 and "holds no drop record" in r.stderr
+    # A record that cannot be read is an error entry; the others are compared; exit 2.
+    broken = tmp_path / "mixed"
+    good = (sweep / "points" / "p131" / "drop_00" / "record.csv").read_text()
+    (broken / "a").mkdir(parents=True)
+    (broken / "a" / "record.csv").write_text(good)
+    (broken / "b").mkdir()
+    (broken / "b" / "record.csv").write_text(good.replace("time_s,accel_mps2", "time_s,accel"))
+    r = compare([str(broken), "--json", "--no-diagnose"])
+    assert r.returncode == 2, r.stderr
+    j = json.loads(r.stdout)
+    assert j["conditions_simulated"] == 1 and len(j["errors"]) == 1
+    assert j["errors"][0]["file"].endswith("b/record.csv") and "pfwheel: error:" in r.stderr
     nohead = tmp_path / "nohead.csv"
     nohead.write_text("wheel,fill,rpm\niRings,90,131\n")
     r = compare([str(sweep), "--measured", str(nohead)])
