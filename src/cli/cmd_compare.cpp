@@ -48,6 +48,7 @@ json condition_json(const compare::Condition& c) {
   j["score"] = opt_number(c.score);
   j["records"] = c.records;
   j["note"] = c.note;
+  j["differences"] = c.differences;
   if (!c.simulated.empty()) {
     const compare::Observations& o = c.observed;
     j["observations"] = {{"fd_in_3_to_4_5_hz_fraction", o.fd_in_3_to_4_5_hz},
@@ -125,6 +126,7 @@ void print_text(const compare::Comparison& r, const std::string& measured_file) 
                 100 * o.fd_in_3_to_4_5_hz, 100 * o.pia_certified, o.asymmetry_mean,
                 o.named_cause.empty() ? o.diagnosis_note.c_str() : o.named_cause.c_str(),
                 o.rotation_locked ? " (rotation-locked line significant)" : "");
+    for (const std::string& d : c.differences) std::printf("      - %s\n", d.c_str());
   }
   if (r.score)
     std::printf("score %.3f over %d simulated condition(s) (0: a match; ln 2 = 0.69: a factor of 2 off)\n", *r.score,

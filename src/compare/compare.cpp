@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -100,6 +101,44 @@ std::optional<Transition> transition_of(double fill, const std::vector<const Con
   else if (!t.simulated_rpm)
     t.note = "the simulated zeta does not fall through " + format_number(level) + " between the simulated speeds";
   return t;
+}
+
+// What the thesis observed (brief, "What the thesis observed") against a
+// simulated condition: each rule one sentence, stated where it fires.
+// Three significant figures, for sentences.
+std::string g3(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+std::vector<std::string> differences(const Condition& c) {
+  std::vector<std::string> out;
+  const Observations& o = c.observed;
+  const double zeta = c.simulated.at("zeta").mean, zeta_sd = c.simulated.at("zeta").sd;
+  const double fd = c.simulated.at("fd_hz").mean, rpm = c.measured.rpm;
+  const bool top_speed = rpm >= 130.0;
+  if (c.measured.zeta >= 0.5 && zeta < 0.3)
+    out.push_back("too light: zeta " + g3(zeta) + " against " + g3(c.measured.zeta) +
+                  ", the heavy damping the thesis measured at this speed is missing");
+  if (c.measured.zeta < 0.1 && zeta > 0.1)
+    out.push_back("too heavy: zeta " + g3(zeta) + " against " + g3(c.measured.zeta) +
+                  ", the long light ring the thesis measured at this speed is missing");
+  if (o.fd_in_3_to_4_5_hz < 0.5)
+    out.push_back("lacks the 3-4 Hz peak the thesis saw at every speed (fd " + g3(fd) + " Hz)");
+  if (top_speed && !o.rotation_locked && o.diagnosis_note.empty())
+    out.push_back("lacks the oscillation near twice the rotation (" + g3(2.0 * o.rotation_frequency_hz) +
+                  " Hz) the thesis saw at 131 rpm: no significant rotation-locked line");
+  if (!top_speed && rpm > 0.0 && o.rotation_locked)
+    out.push_back("adds a rotation-locked line, which the thesis reported only at 131 rpm");
+  if (top_speed && std::fabs(o.asymmetry_mean) < 0.1)
+    out.push_back("lacks the asymmetry about zero the thesis saw at 131 rpm (" + g3(o.asymmetry_mean) + ")");
+  if (zeta > 0.0 && zeta_sd > 0.5 * zeta)
+    out.push_back("a large spread across drops: zeta sd " + g3(zeta_sd) + " of a mean " +
+                  g3(zeta));
+  if (o.named_cause == "unexplained")
+    out.push_back("a residual that no candidate of the diagnosis explains");
+  return out;
 }
 
 }  // namespace
@@ -329,6 +368,7 @@ Comparison compare(const std::vector<std::filesystem::path>& records, const std:
     } else {
       o.diagnosis_note = "not diagnosed (asked not to)";
     }
+    c.differences = differences(c);
   }
   if (scored > 0) out.score = score_sum / scored;
 

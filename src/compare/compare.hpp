@@ -84,6 +84,9 @@ struct Condition {
   // the trusted columns, ln 2 = 0.69 for a factor of 2 off in each.
   std::optional<double> score;
   Observations observed;
+  // What the simulation lacks or adds against what the thesis observed, in
+  // words (the rules: differences() in compare.cpp, docs/compare.md).
+  std::vector<std::string> differences;
   std::string note;  // e.g. fewer drops than an ensemble
 };
 

@@ -89,6 +89,10 @@ def test_the_conditions_errors_and_scores(sweep):
     assert t[90]["simulated_rpm"] is None and "fall through" in t[90]["note"]
     assert any("is no measured condition" in u for u in j["unmatched"])
     assert any("'interrupted'" in u for u in j["unmatched"])
+    # What the simulation lacks against the thesis, in words.
+    assert any(d.startswith("too light: zeta") for d in heavy["differences"]), heavy["differences"]
+    assert any(d.startswith("lacks the 3-4 Hz peak") for d in heavy["differences"])
+    assert not any(d.startswith("too") for d in light["differences"]), light["differences"]
     # The diagnosis ran on each condition's pooled records.
     assert light["observations"]["named_cause"] != "" or light["observations"]["diagnosis_note"] != ""
 
