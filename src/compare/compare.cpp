@@ -80,7 +80,7 @@ struct Drop {
   ident::IdentResult ident;
 };
 
-std::optional<Transition> transition_of(double fill, const std::vector<const Condition*>& rows, double level) {
+Transition transition_of(double fill, const std::vector<const Condition*>& rows, double level) {
   Transition t;
   t.fill_pct = fill;
   t.level = level;
@@ -379,7 +379,7 @@ Comparison compare(const std::vector<std::filesystem::path>& records, const std:
     for (const Condition& c : out.conditions)
       if (c.measured.fill_pct == f) rows.push_back(&c);
     std::sort(rows.begin(), rows.end(), [](const Condition* a, const Condition* b) { return a->measured.rpm < b->measured.rpm; });
-    if (auto t = transition_of(f, rows, opt.transition_zeta)) out.transitions.push_back(*t);
+    out.transitions.push_back(transition_of(f, rows, opt.transition_zeta));
   }
   return out;
 }

@@ -86,7 +86,6 @@ public:
     if (cfg.charge_measures.enabled()) ar.object("charge", charge);
     ar.field("start_total_j", e0.total_j); ar.field("start_kinetic_j", e0.kinetic_j);
     ar.field("start_potential_j", e0.potential_j); ar.field("start_elastic_j", e0.elastic_j);
-    e0.set = true;
   }
   std::string instability() const override { return sim_.instability(); }
   // The ledger's total (kinetic, elastic, potential, dissipated, less the
@@ -163,6 +162,7 @@ SceneRun::SceneRun(RunRequest request)
     try {
       state::Reader r(resumed_->run_state, file);
       SceneSteps::state_fields(r, *loaded_.scene.sim, loaded_.config, charge_, start_energy_);
+      start_energy_.set = true;  // the guard's reference is the checkpoint's, not the resumed state's
     } catch (const state::MismatchError& e) {
       throw InputError(file, "", "", std::string("does not fit the run it names: ") + e.what());
     }
