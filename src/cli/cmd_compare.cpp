@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "common/input_error.hpp"
 #include "common/json_text.hpp"
 #include "compare/compare.hpp"
@@ -141,15 +142,6 @@ void print_text(const compare::Comparison& r, const std::string& measured_file) 
   for (const std::string& u : r.unmatched) std::printf("not compared: %s\n", u.c_str());
 }
 
-// The table in the source tree, where the binary was built from it.
-std::string default_measured() {
-#ifdef PFW_SOURCE_DIR
-  return std::string(PFW_SOURCE_DIR) + "/configs/measured/rdt_parameters.csv";
-#else
-  return "configs/measured/rdt_parameters.csv";
-#endif
-}
-
 }  // namespace
 
 void register_compare(CLI::App& app, int& exit_code) {
@@ -160,7 +152,7 @@ void register_compare(CLI::App& app, int& exit_code) {
       "and overall, the transition of zeta against rpm, and what the diagnosis finds in the simulated records");
   struct Args {
     std::vector<std::string> runs;
-    std::string measured = default_measured();
+    std::string measured = default_measured_table();
     bool json = false;
     bool no_diagnose = false;
   };

@@ -28,14 +28,6 @@ struct SweepArgs {
   bool quiet = false;
 };
 
-// This executable, which every run of the sweep is started with.
-std::filesystem::path self_exe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the pfwheel executable (/proc/self/exe)");
-  return p;
-}
-
 }  // namespace
 
 void register_sweep(CLI::App& app, int& exit_code, const std::string& command_line) {
@@ -64,7 +56,7 @@ void register_sweep(CLI::App& app, int& exit_code, const std::string& command_li
     opt.threads = a->threads;
     opt.quiet = a->quiet;
     opt.command_line = command_line;
-    opt.pfwheel = self_exe();
+    opt.pfwheel = self_executable();
     if (!a->collect_dir.empty()) {
       if (!a->sweep_file.empty() || a->task >= 0 || !a->out_dir.empty())
         throw InputError("", "--collect", a->collect_dir, "takes no SWEEP file, --out or --task: only the folder");

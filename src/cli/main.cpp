@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   pfw::cli::register_identify(app, exit_code);
   pfw::cli::register_diagnose(app, exit_code);
   pfw::cli::register_sweep(app, exit_code, command_line);
+  pfw::cli::register_extend(app, exit_code, command_line);
   pfw::cli::register_compare(app, exit_code);
   try {
     app.parse(argc, argv);

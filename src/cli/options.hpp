@@ -33,4 +33,22 @@ inline void require_config_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "", "no such config file");
 }
 
+// The measured table in the source tree the binary was built from (compare
+// and extend's default).
+inline std::string default_measured_table() {
+#ifdef PFW_SOURCE_DIR
+  return std::string(PFW_SOURCE_DIR) + "/configs/measured/rdt_parameters.csv";
+#else
+  return "configs/measured/rdt_parameters.csv";
+#endif
+}
+
+// This executable (/proc/self/exe), which sweeps start their runs with.
+inline std::filesystem::path self_executable() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the pfwheel executable (/proc/self/exe)");
+  return p;
+}
+
 }  // namespace pfw::cli

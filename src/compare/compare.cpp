@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -243,6 +244,76 @@ std::map<std::string, ColumnWeight> column_weights(const MeasuredCondition& m) {
   return w;
 }
 
+std::optional<double> condition_score(const std::map<std::string, double>& simulated_mean, const MeasuredCondition& m,
+                                      const std::map<std::string, ColumnWeight>& weights) {
+  double num = 0.0, den = 0.0;
+  for (const char* col : kColumns) {
+    const auto w = weights.find(col);
+    const auto sim = simulated_mean.find(col);
+    const double meas = measured_column(m, col);
+    if (w == weights.end() || sim == simulated_mean.end() || !(w->second.weight > 0.0) || !(meas > 0.0) ||
+        !(sim->second > 0.0))
+      continue;
+    const double l = std::log(sim->second / meas);
+    num += w->second.weight * l * l;
+    den += w->second.weight;
+  }
+  if (!(den > 0.0)) return std::nullopt;
+  return std::sqrt(num / den);
+}
+
+ScoreSpread score_spread(const Comparison& cmp, int resamples, std::uint64_t seed) {
+  ScoreSpread out;
+  out.resamples = resamples;
+  out.condition_sd.resize(cmp.conditions.size());
+  // mt19937_64's sequence is fixed by the standard; the index is taken by
+  // modulo (a bias below n / 2^64), not by a library distribution, whose
+  // algorithm is not: the same spread on every platform.
+  std::mt19937_64 gen(seed);
+  double var_sum = 0.0;
+  int scored = 0;
+  bool all_known = true;
+  for (std::size_t i = 0; i < cmp.conditions.size(); ++i) {
+    const Condition& c = cmp.conditions[i];
+    if (!c.score) continue;
+    ++scored;
+    const std::size_t n = c.records.size();
+    if (n < 2 || resamples < 2) {
+      all_known = false;
+      continue;
+    }
+    double sum = 0.0, sum2 = 0.0;
+    int counted = 0;
+    std::vector<std::size_t> pick(n);
+    for (int b = 0; b < resamples; ++b) {
+      for (std::size_t& p : pick) p = static_cast<std::size_t>(gen() % n);
+      std::map<std::string, double> means;
+      for (const char* col : kColumns) {
+        const std::vector<double>& x = c.drop_values.at(col);
+        double s = 0.0;
+        for (std::size_t p : pick) s += x[p];
+        means[col] = s / static_cast<double>(n);
+      }
+      const std::optional<double> sc = condition_score(means, c.measured, c.weights);
+      if (!sc) continue;
+      sum += *sc;
+      sum2 += *sc * *sc;
+      ++counted;
+    }
+    if (counted < 2) {
+      all_known = false;
+      continue;
+    }
+    const double mean = sum / counted;
+    const double var = std::max(0.0, (sum2 - counted * mean * mean) / (counted - 1));
+    const double sd = std::sqrt(var * static_cast<double>(n) / static_cast<double>(n - 1));
+    out.condition_sd[i] = sd;
+    var_sum += sd * sd;
+  }
+  if (scored > 0 && all_known) out.overall_sd = std::sqrt(var_sum) / scored;
+  return out;
+}
+
 Comparison compare(const std::vector<std::filesystem::path>& records, const std::vector<MeasuredCondition>& measured,
                    const CompareOptions& opt) {
   opt.ident.validate();
@@ -307,24 +378,17 @@ Comparison compare(const std::vector<std::filesystem::path>& records, const std:
     if (ds.size() < static_cast<std::size_t>(kMinEnsemble))
       c.note = std::to_string(ds.size()) + " drop(s): fewer than the " + std::to_string(kMinEnsemble) +
                " of an ensemble, so the interval is wide or absent (the thesis made about 30 per condition)";
-    double num = 0.0, den = 0.0;
+    std::map<std::string, double> means;
     for (const char* col : kColumns) {
-      std::vector<double> x;
+      std::vector<double>& x = c.drop_values[col];
       for (const Drop& d : ds) x.push_back(column_of(d.ident.chosen(), col));
       c.simulated[col] = stat_of(x);
+      means[col] = c.simulated[col].mean;
       const double meas = measured_column(c.measured, col);
-      if (meas > 0.0) {
-        const double sim = c.simulated[col].mean;
-        c.relative_error[col] = (sim - meas) / meas;
-        const double w = c.weights[col].weight;
-        if (w > 0.0 && sim > 0.0) {
-          num += w * std::log(sim / meas) * std::log(sim / meas);
-          den += w;
-        }
-      }
+      if (meas > 0.0) c.relative_error[col] = (c.simulated[col].mean - meas) / meas;
     }
-    if (den > 0.0) {
-      c.score = std::sqrt(num / den);
+    c.score = condition_score(means, c.measured, c.weights);
+    if (c.score) {
       score_sum += *c.score;
       ++scored;
     }

@@ -8,6 +8,7 @@
 // show of what the thesis observed (docs/compare.md).
 #include <filesystem>
 #include <map>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,12 @@ struct ColumnWeight {
 };
 std::map<std::string, ColumnWeight> column_weights(const MeasuredCondition& m);
 
+// A condition's score from simulated column means: sqrt(sum w_j ln(sim_j /
+// meas_j)^2 / sum w_j) over the columns with a weight, a measured and a
+// simulated value > 0; nullopt where no column counts.
+std::optional<double> condition_score(const std::map<std::string, double>& simulated_mean, const MeasuredCondition& m,
+                                      const std::map<std::string, ColumnWeight>& weights);
+
 // What the simulated records of a condition show beside what the thesis
 // observed (brief: "What the thesis observed").
 struct Observations {
@@ -77,6 +84,9 @@ struct Observations {
 struct Condition {
   MeasuredCondition measured;
   std::vector<std::string> records;  // the simulated drops
+  // Each drop's identified value per column (the chosen method's), in the
+  // order of `records`: what the score's spread is resampled from.
+  std::map<std::string, std::vector<double>> drop_values;
   std::map<std::string, Stat> simulated;
   std::map<std::string, double> relative_error;  // (simulated mean - measured) / measured
   std::map<std::string, ColumnWeight> weights;
@@ -114,6 +124,21 @@ struct Comparison {
   std::vector<std::pair<std::string, std::string>> errors;
   ident::IdentOptions ident;           // the stage the records went through
 };
+
+// The sampling spread of the scores over the drops (what another ensemble of
+// the same size would give): each condition's drops resampled with
+// replacement, all columns of a drop together (they are correlated), the
+// score recomputed from the resampled means; the sd over the resamples,
+// times sqrt(n / (n - 1)) (the bootstrap's sd of a mean of n drops is that
+// much below the sample's s / sqrt(n)). The conditions are independent
+// ensembles, so the overall score's sd is sqrt(sum sd_c^2) / C over the C
+// scored conditions. Deterministic: a fixed generator and seed.
+struct ScoreSpread {
+  std::vector<std::optional<double>> condition_sd;  // per Comparison::conditions; nullopt: unscored or fewer than 2 drops
+  std::optional<double> overall_sd;                 // nullopt when any scored condition has no sd
+  int resamples = 0;
+};
+ScoreSpread score_spread(const Comparison& c, int resamples = 2000, std::uint64_t seed = 20261220);
 
 struct CompareOptions {
   ident::IdentOptions ident;  // PIA, 2 s window: the thesis's

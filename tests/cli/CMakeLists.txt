@@ -18,3 +18,8 @@ add_test(NAME cli.compare
          COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_compare.py)
 set_tests_properties(cli.compare PROPERTIES
   ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>;PFW_IDENT_TOOL=$<TARGET_FILE:pfw_ident_tool>" LABELS "cli" TIMEOUT 300)
+# pfwheel extend on the tiny wheel: the report, resuming, a named cause, bad candidates files (about a minute on 2 cores).
+add_test(NAME cli.extend
+         COMMAND ${PFW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_extend.py)
+set_tests_properties(cli.extend PROPERTIES
+  ENVIRONMENT "PFWHEEL=$<TARGET_FILE:pfwheel>" LABELS "cli" TIMEOUT 600)
