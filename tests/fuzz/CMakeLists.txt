@@ -38,6 +38,7 @@ if(NOT PFW_FUZZ)
   pfw_fuzz_replay(fuzz_stl pfw_io)
   pfw_fuzz_replay(fuzz_lammps_data pfw_io)
   pfw_fuzz_replay(fuzz_measured_table pfw_compare)
+  pfw_fuzz_replay(fuzz_candidates_file pfw_io)
   pfw_fuzz_replay(fuzz_record_h5 pfw_io)
   return()
 endif()
@@ -92,6 +93,7 @@ pfw_fuzzer(fuzz_checkpoint pfw_io)
 pfw_fuzzer(fuzz_stl pfw_io)
 pfw_fuzzer(fuzz_lammps_data pfw_io)
 pfw_fuzzer(fuzz_measured_table pfw_compare)
+pfw_fuzzer(fuzz_candidates_file pfw_io DICT yaml.dict)
 # Mostly fuzzes Debian's libhdf5 1.10.8, which crashes and leaks on damaged
 # files (tests/fuzz/findings/README.md): label hdf5, so that
 # `ctest --preset fuzz -LE hdf5` can leave it out.

@@ -1,0 +1,2 @@
+- {name: x, set: [fill.nonsense=1]}
+- {name: x, set: [a=1]}

@@ -1,0 +1,2 @@
+- {name: chassis_compliance, set: [rig.chassis_stiffness_n_per_m=3.0e4, rig.chassis_mass_kg=40, rig.chassis_damping_ns_per_m=200]}
+- {name: gravity_moon, set: ["gravity_mps2=[0, -1.62, 0]"]}
