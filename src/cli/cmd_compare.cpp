@@ -73,9 +73,13 @@ json errors_json(const compare::Comparison& r) {
 
 json comparison_json(const compare::Comparison& r, const std::string& measured_file) {
   json conds = json::array(), per = json::array(), trans = json::array();
-  for (const compare::Condition& c : r.conditions) {
+  const compare::ScoreSpread spread = compare::score_spread(r);
+  for (std::size_t i = 0; i < r.conditions.size(); ++i) {
+    const compare::Condition& c = r.conditions[i];
     conds.push_back(condition_json(c));
-    per.push_back({{"fill_pct", c.measured.fill_pct}, {"rpm", c.measured.rpm}, {"score", opt_number(c.score)}});
+    conds.back()["score_sd"] = opt_number(spread.condition_sd[i]);
+    per.push_back({{"fill_pct", c.measured.fill_pct}, {"rpm", c.measured.rpm}, {"score", opt_number(c.score)},
+                   {"score_sd", opt_number(spread.condition_sd[i])}});
   }
   for (const compare::Transition& t : r.transitions) {
     json mz = json::array(), sz = json::array();
@@ -93,6 +97,7 @@ json comparison_json(const compare::Comparison& r, const std::string& measured_f
            "(weights: why each column counts); overall the mean over the simulated conditions; 0 is a match"},
           {"conditions", conds},
           {"score", opt_number(r.score)},
+          {"score_sd", opt_number(spread.overall_sd)},
           {"score_per_condition", per},
           {"conditions_simulated", r.conditions_simulated},
           {"transitions", trans},

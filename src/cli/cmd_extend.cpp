@@ -1,5 +1,5 @@
 // pfwheel extend BASE.yaml --candidates FILE [--measured FILE] [--json] [--out DIR] [--jobs N] [--threads N]
-//                [--drops N] [--executor local|slurm] [--diagnose] [--quiet]
+//                [--drops N] [--seeds N] [--executor local|slurm] [--diagnose] [--quiet]
 // The baseline and each candidate ingredient over the measured conditions,
 // through the sweep machinery, each compared with the measured table; the
 // candidate that best closes the gap, with its gain and whether the gain
@@ -30,7 +30,7 @@ void register_extend(CLI::App& app, int& exit_code, const std::string& command_l
   struct Args {
     std::string base, candidates, measured = default_measured_table(), out;
     std::string executor = "local";
-    int jobs = 1, threads = 1, drops = 0;
+    int jobs = 1, threads = 1, drops = 0, seeds = 1;
     bool json = false, diagnose = false, quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -49,6 +49,10 @@ void register_extend(CLI::App& app, int& exit_code, const std::string& command_l
                   "Drops per condition and model (wheel_test.ensemble_drops; default: the base config's). The "
                   "gain's spread needs at least 2; issue 12 asks for 5")
       ->check(whole_number_at_least(1));
+  sub->add_option("--seeds", a->seeds,
+                  "Runs per condition and model, each its own fill (time.seed = the base's + 0, 1, ...; default 1). "
+                  "With 2 or more the spread is resampled over seeds, which drops of one hold understate")
+      ->check(whole_number_at_least(1));
   sub->add_option("--executor", a->executor, "local: processes on this machine; slurm: an sbatch job array, waited for")
       ->check(CLI::IsMember({"local", "slurm"}));
   sub->add_flag("--diagnose", a->diagnose, "Also diagnose each condition's drops (compare's observations; slower)");
@@ -64,6 +68,7 @@ void register_extend(CLI::App& app, int& exit_code, const std::string& command_l
     opt.jobs = a->jobs;
     opt.threads = a->threads;
     opt.drops = a->drops;
+    opt.seeds = a->seeds;
     opt.slurm = a->executor == "slurm";
     opt.quiet = a->quiet || a->json;  // --json: stdout holds the JSON alone
     opt.diagnose = a->diagnose;

@@ -181,6 +181,13 @@ std::vector<MeasuredCondition> read_measured_table(const std::filesystem::path& 
     if (!cell("c_kNs_per_m").empty()) m.c_Ns_per_m = 1e3 * parse_number(file, n, "c_kNs_per_m", cell("c_kNs_per_m"));
     if (!cell("mass_kg").empty()) m.mass_kg = parse_number(file, n, "mass_kg", cell("mass_kg"));
     m.source = cell("source");
+    for (const auto& [column, name] : {std::pair<const char*, const char*>{"weight_zeta", "zeta"},
+                                       {"weight_fd_hz", "fd_hz"}, {"weight_k", "k_N_per_m"}, {"weight_c", "c_Ns_per_m"}}) {
+      if (cell(column).empty()) continue;
+      const double w = parse_number(file, n, column, cell(column));
+      if (!(w >= 0.0)) throw InputError(file, "line " + std::to_string(n) + ", column " + column, cell(column), "must be >= 0");
+      m.given_weights[name] = w;
+    }
     if (!(m.fill_pct > 0 && m.fill_pct <= 100))
       throw InputError(file, "line " + std::to_string(n) + ", column fill_pct", cell("fill_pct"), "must be in (0, 100]");
     if (m.rpm < 0) throw InputError(file, "line " + std::to_string(n) + ", column rpm", cell("rpm"), "must be >= 0");
@@ -225,6 +232,15 @@ std::vector<std::filesystem::path> find_drop_records(const std::vector<std::file
 }
 
 std::map<std::string, ColumnWeight> column_weights(const MeasuredCondition& m) {
+  if (!m.given_weights.empty()) {
+    std::map<std::string, ColumnWeight> w;
+    for (const char* col : kColumns) {
+      const auto it = m.given_weights.find(col);
+      w[col] = it != m.given_weights.end() ? ColumnWeight{it->second, "given by the table"}
+                                           : ColumnWeight{0.0, "the table gives weights, none for this column"};
+    }
+    return w;
+  }
   // configs/measured/README.md, "The printed columns do not agree with each
   // other": zeta is consistent with k and c within ~0.05 everywhere but at
   // 87 rpm, and is the table's most trusted column; the printed fd (the
@@ -277,35 +293,49 @@ ScoreSpread score_spread(const Comparison& cmp, int resamples, std::uint64_t see
     const Condition& c = cmp.conditions[i];
     if (!c.score) continue;
     ++scored;
-    const std::size_t n = c.records.size();
+    // The units resampled: the runs where there are several, else the drops.
+    std::vector<std::vector<std::size_t>> units;
+    {
+      std::map<std::string, std::size_t> index;
+      for (std::size_t d = 0; d < c.records.size(); ++d) {
+        const auto [it, fresh] = index.emplace(c.record_runs[d], index.size());
+        if (fresh) units.emplace_back();
+        units[it->second].push_back(d);
+      }
+      if (units.size() < 2) {
+        units.clear();
+        for (std::size_t d = 0; d < c.records.size(); ++d) units.push_back({d});
+      }
+    }
+    const std::size_t n = units.size();
     if (n < 2 || resamples < 2) {
       all_known = false;
       continue;
     }
-    double sum = 0.0, sum2 = 0.0;
-    int counted = 0;
-    std::vector<std::size_t> pick(n);
+    std::vector<double> scores;
     for (int b = 0; b < resamples; ++b) {
-      for (std::size_t& p : pick) p = static_cast<std::size_t>(gen() % n);
       std::map<std::string, double> means;
-      for (const char* col : kColumns) {
-        const std::vector<double>& x = c.drop_values.at(col);
-        double s = 0.0;
-        for (std::size_t p : pick) s += x[p];
-        means[col] = s / static_cast<double>(n);
+      std::size_t drops = 0;
+      for (const char* col : kColumns) means[col] = 0.0;
+      for (std::size_t u = 0; u < n; ++u) {
+        for (std::size_t d : units[static_cast<std::size_t>(gen() % n)]) {
+          for (const char* col : kColumns) means[col] += c.drop_values.at(col)[d];
+          ++drops;
+        }
       }
-      const std::optional<double> sc = condition_score(means, c.measured, c.weights);
-      if (!sc) continue;
-      sum += *sc;
-      sum2 += *sc * *sc;
-      ++counted;
+      for (auto& [col, v] : means) v /= static_cast<double>(drops);
+      if (const std::optional<double> sc = condition_score(means, c.measured, c.weights)) scores.push_back(*sc);
     }
-    if (counted < 2) {
+    if (scores.size() < 2) {
       all_known = false;
       continue;
     }
-    const double mean = sum / counted;
-    const double var = std::max(0.0, (sum2 - counted * mean * mean) / (counted - 1));
+    // Two passes: the one-pass sum of squares loses the small spreads.
+    double mean = 0.0, var = 0.0;
+    for (double v : scores) mean += v;
+    mean /= static_cast<double>(scores.size());
+    for (double v : scores) var += (v - mean) * (v - mean);
+    var /= static_cast<double>(scores.size() - 1);
     const double sd = std::sqrt(var * static_cast<double>(n) / static_cast<double>(n - 1));
     out.condition_sd[i] = sd;
     var_sum += sd * sd;
@@ -374,7 +404,12 @@ Comparison compare(const std::vector<std::filesystem::path>& records, const std:
     const std::vector<Drop>& ds = drops[i];
     if (ds.empty()) continue;
     ++out.conditions_simulated;
-    for (const Drop& d : ds) c.records.push_back(d.file);
+    for (const Drop& d : ds) {
+      c.records.push_back(d.file);
+      const std::filesystem::path dir = std::filesystem::path(d.file).parent_path();
+      const bool ensemble_member = dir.filename().string().rfind("drop_", 0) == 0;
+      c.record_runs.push_back((ensemble_member ? dir.parent_path() : dir).string());
+    }
     if (ds.size() < static_cast<std::size_t>(kMinEnsemble))
       c.note = std::to_string(ds.size()) + " drop(s): fewer than the " + std::to_string(kMinEnsemble) +
                " of an ensemble, so the interval is wide or absent (the thesis made about 30 per condition)";

@@ -24,13 +24,19 @@ namespace pfw::compare {
 struct MeasuredCondition {
   double fill_pct = 0, rpm = 0, mass_kg = 0;
   double zeta = 0, fd_hz = 0, k_N_per_m = 0, c_Ns_per_m = 0;
+  // Weights the table gives this row (columns weight_zeta, weight_fd_hz,
+  // weight_k, weight_c), by compare's column names; where a row gives none,
+  // column_weights' rules for the thesis's table apply.
+  std::map<std::string, double> given_weights;
   std::string source;
   std::size_t line = 0;  // in the table file
 };
 
 // Reads a table in the format of configs/measured/rdt_parameters.csv (a
 // header naming at least fill_pct, rpm, zeta, fd_hz and k_kN_per_m; c_kNs_per_m
-// and mass_kg optional). Rows without a fill_pct (other wheels) are skipped.
+// and mass_kg optional; weight_zeta, weight_fd_hz, weight_k, weight_c
+// optional, each >= 0, for a table whose trust in its columns differs from
+// the thesis's). Rows without a fill_pct (other wheels) are skipped.
 // Throws pfw::InputError naming the file, the line, the value and the rule.
 std::vector<MeasuredCondition> read_measured_table(const std::filesystem::path& file);
 
@@ -84,6 +90,10 @@ struct Observations {
 struct Condition {
   MeasuredCondition measured;
   std::vector<std::string> records;  // the simulated drops
+  // Each drop's run (the folder that holds its drop_NN/, or its own): drops
+  // of one run share a fill and a spun-up state, so the spread is
+  // resampled over runs where there are several (score_spread).
+  std::vector<std::string> record_runs;
   // Each drop's identified value per column (the chosen method's), in the
   // order of `records`: what the score's spread is resampled from.
   std::map<std::string, std::vector<double>> drop_values;
@@ -125,12 +135,15 @@ struct Comparison {
   ident::IdentOptions ident;           // the stage the records went through
 };
 
-// The sampling spread of the scores over the drops (what another ensemble of
-// the same size would give): each condition's drops resampled with
-// replacement, all columns of a drop together (they are correlated), the
-// score recomputed from the resampled means; the sd over the resamples,
-// times sqrt(n / (n - 1)) (the bootstrap's sd of a mean of n drops is that
-// much below the sample's s / sqrt(n)). The conditions are independent
+// The sampling spread of the scores (what another ensemble of the same size
+// would give): each condition's drops resampled with replacement, all
+// columns of a drop together (they are correlated), the score recomputed
+// from the resampled means; the sd over the resamples, times sqrt(n / (n -
+// 1)) (the bootstrap's sd of a mean of n units is that much below the
+// sample's s / sqrt(n)). Where a condition's drops come from several runs
+// (fill seeds), the runs are resampled whole (a cluster bootstrap, n the
+// runs): drops of one run share a fill and a hold, and resampling them one
+// by one would take their likeness for precision. The conditions are independent
 // ensembles, so the overall score's sd is sqrt(sum sd_c^2) / C over the C
 // scored conditions. Deterministic: a fixed generator and seed.
 struct ScoreSpread {

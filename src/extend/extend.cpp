@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -86,6 +87,7 @@ std::string sweep_text(const ExtendOptions& opt, const std::vector<io::Candidate
   e << YAML::BeginMap;
   e << YAML::Key << "base" << YAML::Value << fs::absolute(opt.base_config).lexically_normal().string();
   e << YAML::Key << "threads_per_point" << YAML::Value << opt.threads;
+  if (opt.seeds > 1) e << YAML::Key << "repeats" << YAML::Value << opt.seeds;
   e << YAML::Key << "points" << YAML::Value << YAML::BeginSeq;
   for (std::size_t model = 0; model <= cands.size(); ++model)
     for (const compare::MeasuredCondition& m : measured) {
@@ -148,7 +150,7 @@ void gain_of(const ModelResult& base, ModelResult& cand) {
 
 json opt_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-json per_condition_json(const ModelResult& m, const ModelResult* base) {
+json per_condition_json(const ModelResult& m, const ModelResult* base, std::size_t seeds) {
   json a = json::array();
   const auto& cs = m.comparison.conditions;
   for (std::size_t i = 0; i < cs.size(); ++i) {
@@ -158,7 +160,8 @@ json per_condition_json(const ModelResult& m, const ModelResult* base) {
              {"score", opt_number(c.score)},
              {"score_sd", opt_number(m.spread.condition_sd[i])},
              {"drops", c.records.size()},
-             {"run", i < m.runs.size() ? json(m.runs[i]) : json(nullptr)}};
+             {"runs", json::array()}};
+    for (std::size_t r = i * seeds; r < (i + 1) * seeds && r < m.runs.size(); ++r) row["runs"].push_back(m.runs[r]);
     for (const char* col : {"zeta", "fd_hz", "k_N_per_m"})
       row[std::string(col)] = c.simulated.count(col) ? json(c.simulated.at(col).mean) : json(nullptr);
     if (base) {
@@ -198,9 +201,11 @@ ExtendReport run_extend(const ExtendOptions& opt) {
   write_text_atomic(sweep_file, sweep_text(opt, cands, r.measured));
   const io::SweepSpec spec = io::load_sweep_file(sweep_file);
   const std::size_t n_cond = r.measured.size();
-  if (spec.tasks.size() != (cands.size() + 1) * n_cond)
+  const std::size_t n_seed = static_cast<std::size_t>(std::max(1, opt.seeds));
+  r.seeds = static_cast<int>(n_seed);
+  if (spec.tasks.size() != (cands.size() + 1) * n_cond * n_seed)
     throw std::logic_error("extend: the sweep has " + std::to_string(spec.tasks.size()) + " tasks, expected " +
-                           std::to_string((cands.size() + 1) * n_cond));
+                           std::to_string((cands.size() + 1) * n_cond * n_seed));
 
   sweep::SweepOptions so;
   so.out_dir = opt.out_dir;
@@ -219,9 +224,8 @@ ExtendReport run_extend(const ExtendOptions& opt) {
     m.name = name;
     m.set = set;
     std::vector<fs::path> records;
-    for (std::size_t c = 0; c < n_cond; ++c) {
-      const io::SweepTask& t = spec.tasks[model * n_cond + c];
-      const fs::path dir = opt.out_dir / "points" / t.name;
+    for (std::size_t task = model * n_cond * n_seed; task < (model + 1) * n_cond * n_seed; ++task) {
+      const fs::path dir = opt.out_dir / "points" / spec.tasks[task].name;
       m.runs.push_back(dir.string());
       try {
         for (const fs::path& p : compare::find_drop_records({dir})) records.push_back(p);
@@ -244,6 +248,26 @@ ExtendReport run_extend(const ExtendOptions& opt) {
     }
     r.candidates.push_back(std::move(m));
   }
+  if (r.named_cause) {
+    const ModelResult& best = *std::find_if(r.candidates.begin(), r.candidates.end(),
+                                            [&](const ModelResult& m) { return m.name == *r.named_cause; });
+    for (const ModelResult& m : r.candidates) {
+      if (m.name == best.name || !m.significant) continue;
+      // The two candidates' scores differ by gain_best - gain_m; its sd from
+      // their own spreads (the baseline's cancels).
+      double var = 0.0;
+      int both = 0;
+      for (std::size_t i = 0; i < n_cond; ++i) {
+        const auto& a = best.spread.condition_sd[i];
+        const auto& b = m.spread.condition_sd[i];
+        if (!best.comparison.conditions[i].score || !m.comparison.conditions[i].score || !a || !b) continue;
+        var += *a * *a + *b * *b;
+        ++both;
+      }
+      const double sd = both > 0 ? std::sqrt(var) / both : 0.0;
+      if (*best.gain - *m.gain <= kSignificantSd * sd) r.indistinguishable_from.push_back(m.name);
+    }
+  }
   write_text_atomic(opt.out_dir / "extend.json", json_text(report_json(r)) + "\n");
   return r;
 }
@@ -259,7 +283,7 @@ json report_json(const ExtendReport& r) {
                      {"gain_sd", opt_number(m.gain_sd)},
                      {"significant", m.significant},
                      {"conditions_compared", m.conditions_compared},
-                     {"score_per_condition", per_condition_json(m, &r.baseline)},
+                     {"score_per_condition", per_condition_json(m, &r.baseline, static_cast<std::size_t>(r.seeds))},
                      {"failed_runs", m.failed_runs},
                      {"errors", m.comparison.errors.size()},
                      {"note", m.note}});
@@ -279,10 +303,12 @@ json report_json(const ExtendReport& r) {
                "(each condition's drops resampled; docs/extend.md)"},
           {"baseline_score", opt_number(r.baseline.comparison.score)},
           {"baseline_score_sd", opt_number(r.baseline.spread.overall_sd)},
-          {"baseline_score_per_condition", per_condition_json(r.baseline, nullptr)},
+          {"baseline_score_per_condition", per_condition_json(r.baseline, nullptr, static_cast<std::size_t>(r.seeds))},
           {"baseline_failed_runs", r.baseline.failed_runs},
           {"candidates", cands},
           {"named_cause", r.named_cause ? json(*r.named_cause) : json(nullptr)},
+          {"indistinguishable_from", r.indistinguishable_from},
+          {"seeds", r.seeds},
           {"gain", opt_number(r.gain)},
           {"sweep_exit", r.sweep_exit}};
 }
@@ -297,8 +323,8 @@ std::string report_text(const ExtendReport& r) {
     return std::string(t);
   };
   o << "extend: " << r.base_config << " and " << r.candidates.size() << " candidate(s) of " << r.candidates_file
-    << " against " << r.measured_file << " (" << r.drops_per_run << " drop(s) per condition; runs in " << r.out_dir
-    << "/points)\n";
+    << " against " << r.measured_file << " (" << r.seeds << " seed(s) x " << r.drops_per_run
+    << " drop(s) per condition; runs in " << r.out_dir << "/points)\n";
   std::snprintf(b, sizeof b, "%-24s %8s %7s %8s %7s  %s\n", "model", "score", "sd", "gain", "sd", "");
   o << b;
   std::snprintf(b, sizeof b, "%-24s %8s %7s %8s %7s\n", "baseline", num(r.baseline.comparison.score, "%.3f").c_str(),
@@ -333,8 +359,15 @@ std::string report_text(const ExtendReport& r) {
     for (const ModelResult& mr : r.candidates) row(mr);
   }
   if (r.named_cause)
+  {
     o << "named cause: " << *r.named_cause << ", gain " << num(r.gain, "%.3f") << " (significant: more than "
       << format_number(kSignificantSd) << " sd)\n";
+    if (!r.indistinguishable_from.empty()) {
+      o << "  but the data do not tell it apart from:";
+      for (const std::string& n : r.indistinguishable_from) o << " " << n;
+      o << " (their gains differ by less than " << format_number(kSignificantSd) << " sd)\n";
+    }
+  }
   else
     o << "named cause: none (no candidate's gain exceeds " << format_number(kSignificantSd) << " sd of its spread)\n";
   return o.str();

@@ -26,6 +26,7 @@ struct ExtendOptions {
   int jobs = 1;                           // runs at a time (local executor)
   int threads = 1;                        // OpenMP threads of every run (results depend on it: fixed)
   int drops = 0;                          // wheel_test.ensemble_drops of every run; 0: the base config's
+  int seeds = 1;                          // runs per condition and model, time.seed = the base's + 0, 1, ... (the sweep's repeats)
   bool slurm = false;                     // an sbatch job array instead of local processes
   bool quiet = false;
   bool diagnose = false;                  // pool each condition's drops through the diagnosis (compare's observations)
@@ -42,7 +43,7 @@ inline constexpr double kSignificantSd = 2.0;
 struct ModelResult {
   std::string name;
   std::vector<std::string> set;             // its overrides (none for the baseline)
-  std::vector<std::string> runs;            // its run folders (OUT/points/<task>), one per measured condition
+  std::vector<std::string> runs;            // its run folders (OUT/points/<task>), per measured condition its seeds
   std::vector<std::string> failed_runs;     // those that did not complete, with why
   compare::Comparison comparison;           // its drops against the measured table
   compare::ScoreSpread spread;              // the sampling sd of its scores
@@ -65,7 +66,11 @@ struct ExtendReport {
   // no candidate's gain is significant.
   std::optional<std::string> named_cause;
   std::optional<double> gain;
-  int drops_per_run = 1;
+  // The other significant candidates whose score the named one's does not
+  // beat by kSignificantSd of their difference's sd: the data do not tell
+  // them apart (say so, rather than pretend the first is the cause).
+  std::vector<std::string> indistinguishable_from;
+  int drops_per_run = 1, seeds = 1;
   int sweep_exit = 0;  // the sweep's exit status (0 all completed, 1 some failed)
 };
 

@@ -132,3 +132,40 @@ def test_bad_input_names_the_file_line_and_rule(tmp_path, sweep):
     nohead.write_text("wheel,fill,rpm\niRings,90,131\n")
     r = compare([str(sweep), "--measured", str(nohead)])
     assert r.returncode == 2 and "must name the column fill_pct" in r.stderr
+
+
+def test_weights_given_by_the_table_replace_the_rules(tmp_path, sweep):
+    # A table with weight columns (a simulated "measured" table, whose columns
+    # agree everywhere): fd counts at 0 rpm too.
+    t = tmp_path / "weighted.csv"
+    t.write_text("fill_pct,rpm,zeta,fd_hz,k_kN_per_m,weight_zeta,weight_fd_hz,weight_k\n90,0,0.9156,3.6292,762.2,1,1,0\n")
+    r = compare([str(sweep / "points" / "p000"), "--measured", str(t), "--json", "--no-diagnose"])
+    assert r.returncode == 0, r.stderr
+    c = json.loads(r.stdout)["conditions"][0]
+    assert c["weights"]["fd_hz"] == {"weight": 1.0, "why": "given by the table"}
+    assert c["weights"]["c_Ns_per_m"]["weight"] == 0.0
+    z, f = c["simulated"]["zeta"]["mean"], c["simulated"]["fd_hz"]["mean"]
+    assert c["score"] == pytest.approx(math.sqrt((math.log(z / 0.9156) ** 2 + math.log(f / 3.6292) ** 2) / 2))
+    t.write_text("fill_pct,rpm,zeta,fd_hz,k_kN_per_m,weight_zeta\n90,0,0.9,3.6,762.2,-1\n")
+    r = compare([str(sweep), "--measured", str(t)])
+    assert r.returncode == 2 and "line 2, column weight_zeta" in r.stderr and "must be >= 0" in r.stderr
+
+
+def test_the_spread_is_resampled_over_runs_where_there_are_several(tmp_path, sweep):
+    # Two runs holding the same five drops: resampled over runs, every
+    # resample has the same mean (sd 0 but for the rounding of the mean of
+    # 2,000 equal scores, ~1e-14); the same drops in one run are resampled
+    # one by one (sd > 0). Drops of one run share a fill, so
+    # their spread understates another fill's.
+    for run in ("pA", "pB"):
+        for i in range(5):
+            src = sweep / "points" / "p000" / f"drop_{i:02d}" / "record.csv"
+            dst = tmp_path / "two" / "points" / run / f"drop_{i:02d}" / "record.csv"
+            dst.parent.mkdir(parents=True)
+            dst.write_text(src.read_text())
+    two = json.loads(compare([str(tmp_path / "two"), "--json", "--no-diagnose"]).stdout)
+    one = json.loads(compare([str(sweep / "points" / "p000"), "--json", "--no-diagnose"]).stdout)
+    sd_two = {(c["fill_pct"], c["rpm"]): c["score_sd"] for c in two["conditions"]}
+    sd_one = {(c["fill_pct"], c["rpm"]): c["score_sd"] for c in one["conditions"]}
+    assert sd_two[(90, 0)] < 1e-12 and sd_one[(90, 0)] > 1e-3
+    assert sd_two[(80, 0)] is None  # not simulated
