@@ -345,6 +345,15 @@ void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std
              "must be at least wheel_test.spin_min_s = " + schema::format_number(w.drop.spin_min_s));
   if (w.drop.radius_probe_angles_deg.empty())
     ctx.fail("wheel_test.radius_probe_angles_deg", "[]", "must list at least one angle");
+  if (!(std::fabs(w.carcass.out_of_round_amplitude_m) < w.carcass.outer_radius_m - w.rim.radius_m))
+    ctx.fail("carcass.out_of_round_amplitude_m", schema::format_number(w.carcass.out_of_round_amplitude_m),
+             "must be below carcass.outer_radius_m - rim.radius_m (= " +
+                 schema::format_number(w.carcass.outer_radius_m - w.rim.radius_m) +
+                 " m) in size: the tread would reach the rim");
+  if (w.rig.chassis_stiffness_n_per_m > 0.0 && !(w.rig.chassis_mass_kg > 0.0))
+    ctx.fail("rig.chassis_mass_kg", schema::format_number(w.rig.chassis_mass_kg),
+             "must be > 0 when rig.chassis_stiffness_n_per_m > 0 (= " +
+                 schema::format_number(w.rig.chassis_stiffness_n_per_m) + " N/m): the chassis on the spring needs a mass");
   if (w.drop.mode == wheel::TestMode::spin && w.drop.ensemble_drops > 1)
     ctx.fail("wheel_test.ensemble_drops", std::to_string(w.drop.ensemble_drops),
              "must be 1 in a spin run (wheel_test.mode spin drops nothing; sweep seeds with repeats instead)");
@@ -386,6 +395,16 @@ struct WheelSchema {
                  "mesh divisions around the wheel")
         .integer("segments_meridian", &wheel::CarcassConfig::segments_meridian, Need::optional, 2,
                  "mesh divisions from bead to bead")
+        .number("shear_lock_angle_deg", &wheel::CarcassConfig::shear_lock_angle_deg, Need::optional,
+                closed_open(0, 90),
+                "in-plane shear of the mail: each quad's two diagonals are tension-only links that lock once it has "
+                "sheared this many degrees from its as-built right angle (the rings jam); 0: none, the quad net a "
+                "mechanism in shear (ASSUMED where set: no figure in the thesis)")
+        .integer("out_of_round_order", &wheel::CarcassConfig::out_of_round_order, Need::optional, 0,
+                 "an out-of-round carcass as built: bulges around the wheel (the thesis's video shows 2); 0: round")
+        .number("out_of_round_amplitude_m", &wheel::CarcassConfig::out_of_round_amplitude_m, Need::optional,
+                schema::any(), "tread radius as built = outer_radius_m + this x cos(out_of_round_order theta), m; below the outer "
+                "radius minus the rim's (ASSUMED where set: the thesis gives no amplitude)")
         .number("areal_density_kg_per_m2", &wheel::CarcassConfig::areal_density_kg_per_m2, Need::optional, gt(0),
                 "chainmail mass per area, kg/m^2 (ASSUMED 5)")
         .number("link_stiffness_n_per_m", &wheel::CarcassConfig::link_stiffness_n_per_m, Need::optional, ge(0),
@@ -463,7 +482,15 @@ struct WheelSchema {
         .number("hub_inertia_kgm2", &rig::RigConfig::hub_inertia_kgm2, Need::optional, gt(0),
                 "rim and hub about the axle, kg m^2 (ASSUMED)")
         .number("motor_max_torque_nm", &rig::RigConfig::motor_max_torque_nm, Need::optional, gt(0),
-                "engine torque limit at the wheel, N m (ASSUMED)");
+                "engine torque limit at the wheel, N m (ASSUMED)")
+        .number("chassis_stiffness_n_per_m", &rig::RigConfig::chassis_stiffness_n_per_m, Need::optional, ge(0),
+                "spring from the ground to a chassis mass that carries the pivot and moves along y, N/m; 0: rigid "
+                "ground (a rig mode for the thesis's 3-4 Hz peak at every speed; ASSUMED; docs/rig.md)")
+        .number("chassis_mass_kg", &rig::RigConfig::chassis_mass_kg, Need::optional, ge(0),
+                "mass of the chassis that carries the pivot, kg; > 0 when chassis_stiffness_n_per_m > 0 (ASSUMED: a "
+                "Baja corner, 40-80 kg)")
+        .number("chassis_damping_ns_per_m", &rig::RigConfig::chassis_damping_ns_per_m, Need::optional, ge(0),
+                "dashpot beside the chassis spring, N s/m; 0: none (ASSUMED)");
     root.section("wheel_test", &wheel::WheelRunConfig::drop, Need::required, drop,
                  "the test: speed, drop height, hold, sensors")
         .section("time", &wheel::WheelRunConfig::time, Need::optional, time, "time step and seed")

@@ -1,6 +1,8 @@
 #pragma once
 // The rolling drop test rig in Bullet: the Baja's rear suspension
-// arm, swinging freely on a hinge (axis z) about a fixed pivot, and the hub
+// arm, swinging freely on a hinge (axis z) about a fixed pivot (or, with
+// RigConfig's chassis compliance, a pivot on a chassis mass sprung along y),
+// and the hub
 // (rim + hub, one rigid body) on a bearing (axis z) at the arm's end, driven by
 // a motor that holds a set rpm relative to the lab, as the engine did. The
 // accelerometer is a point on the arm. Nothing else is in Bullet: the spheres,
@@ -79,6 +81,29 @@ struct RigConfig {
   // ASSUMED default 5 us (0.2 of the Rayleigh time of the 12.7 mm
   // polypropylene spheres, 27.6 us); the loader sets it from the DEM's.
   double step_s = 5e-6;
+  // Chassis compliance, a named ingredient, off by default (docs/rig.md,
+  // "Chassis compliance"). Basis: the thesis's rolling drop test shows a
+  // 3-4 Hz peak at every wheel speed while the identified wheel stiffness
+  // varies 35-fold, which points to a mode of the rig, not of the wheel: the
+  // pivot on a frame that itself moves. 0 (the default): the pivot is rigid
+  // ground, the rig of before, bit for bit. > 0: the pivot sits on a chassis
+  // mass that moves along y on a linear spring of this stiffness to the
+  // ground, preloaded so that it carries the held rig at the start, N/m.
+  // ASSUMED where set: the thesis gives neither the frame's mass nor its
+  // compliance (suggested values in docs/rig.md).
+  double chassis_stiffness_n_per_m = 0;
+  // The chassis/frame that carries the pivot, moving vertically, kg; must be
+  // > 0 when the stiffness is > 0 (ignored when it is 0). ASSUMED where set:
+  // a Baja chassis corner, 40-80 kg.
+  double chassis_mass_kg = 0;
+  // A linear dashpot in parallel with the chassis spring, N s/m, >= 0
+  // (ignored when the stiffness is 0). ASSUMED where set.
+  double chassis_damping_ns_per_m = 0;
+  // Mass that the DEM hangs on the hub (the wheel's charge and its carcass
+  // but the beads), kg, >= 0: counted in the chassis spring's preload only
+  // (the spring carries the whole rig at the start). The drop test sets it;
+  // not a config key.
+  double chassis_carried_mass_kg = 0;
 };
 
 // Pivot placed as RigConfig's default: arm_length_m from hub_start_m, forward
@@ -91,14 +116,25 @@ struct HubState {
   double angular_velocity_radps = 0;  // about +z, lab frame
 };
 
-// Energies of arm and hub. kinetic + potential - motor_work - load_work -
-// pin_work is constant up to the integration error (first order in the step).
+// Energies of arm, hub and (when compliant) chassis. The balance
+//   kinetic + potential - motor_work - load_work - pin_work - chassis_damper_work
+// is constant up to the integration error (first order in the step);
+// potential_j already holds chassis_spring_j (both are conservative: gravity
+// and the spring), which is also given on its own. With a rigid pivot the
+// chassis terms are 0 and this is the balance of before.
 struct RigEnergy {
-  double kinetic_j = 0;     // arm and hub, the hub's spin included
-  double potential_j = 0;   // of arm and hub in gravity, zero at start
+  double kinetic_j = 0;     // arm, hub (its spin included) and chassis
+  double potential_j = 0;   // arm, hub and chassis in gravity, plus chassis_spring_j; zero at start
   double motor_work_j = 0;  // sum of motor torque x hub angle relative to the arm, over the steps
   double load_work_j = 0;   // sum of F . (hub displacement) + torque x (hub angle increment): the loads set by set_load
-  double pin_work_j = 0;    // <= 0: the swing energy taken when set_held(true) caught a moving arm (0 in a drop)
+  double pin_work_j = 0;    // <= 0: the swing energy taken when set_held(true) caught a moving arm or chassis (0 in a drop)
+  // The preloaded chassis spring's elastic energy relative to the start,
+  // k q^2 / 2 - W q (q: chassis_displacement_m(), W the preload); may be < 0.
+  // Part of potential_j.
+  double chassis_spring_j = 0;
+  // <= 0: the chassis dashpot's work on the chassis, sum of -c qdot_n (q_n+1 - q_n);
+  // minus the energy it dissipated.
+  double chassis_damper_work_j = 0;
 };
 
 class Rig {
@@ -115,6 +151,9 @@ class Rig {
   // held: the arm is pinned (the rope and pin); the motor still drives the
   // hub. The rig starts held at its start angle; holding again after a
   // release pins the arm where it is, at rest (pin_work_j takes its swing).
+  // A compliant chassis is pinned with it (at its start, q = 0, from the
+  // start; where it is when caught again): the DEM's hold then spins up on a
+  // still pivot, and the chassis moves from the release on.
   void set_held(bool held);
   bool held() const;
   // DEM loads for the coming step, lab frame; the force acts at the hub centre.
@@ -137,6 +176,10 @@ class Rig {
   // The reading with the thesis's gain applied (x 1 / accelerometer_fraction,
   // 1.2626 by default): the hub centre's vertical acceleration, which is what
   // the thesis's records hold and what a virtual record's accel_mps2 takes.
+  // With a compliant chassis the gain, exact only for a fixed pivot, also
+  // scales the pivot's own acceleration: the record is then
+  // a_pivot / fraction + (a_hub - a_pivot), as the thesis's processing would
+  // have made it of such a rig.
   double accelerometer_record_mps2() const;
   double motor_torque_nm() const;  // torque the motor applied over the last step (on the hub, about +z)
   RigEnergy energy() const;
@@ -144,21 +187,32 @@ class Rig {
   // the hub sees while the arm is horizontal (the default rig at touch-down;
   // at elevation phi it is this / cos^2 phi). The hub's spin inertia is not in
   // it: the bearing passes through the hub's centre of mass, so the arm's swing
-  // does not spin the hub.
+  // does not spin the hub. A compliant chassis is not in it either (it is the
+  // arm and hub about the pivot, as if the pivot were fixed); docs/rig.md
+  // gives the two-mass model with the chassis.
   double effective_vertical_mass_kg() const;
   // Gravity's pull on arm + hub expressed at the hub for a horizontal arm:
   // g (m_hub + arm_com_fraction m_arm). Divided by effective_vertical_mass_kg()
   // it is the hub's free-fall acceleration there: 1.037 g with the defaults,
   // not g, since a uniform arm on its own would swing its end down at 1.5 g.
   double effective_vertical_weight_n() const;
+  // The chassis's vertical displacement from its start (positive up), m: the
+  // pivot is at cfg.pivot_m + (0, this, 0). 0 with a rigid pivot.
+  double chassis_displacement_m() const;
+  // Its largest |value| over the steps taken unheld, m (the fall and the
+  // contact of a drop; 0 with a rigid pivot).
+  double chassis_max_abs_displacement_m() const;
   double time_s() const;  // steps taken x step_s
   std::int64_t steps() const;
   const RigConfig& config() const;
   // The rig's state (common/state_archive.hpp): the two joints' angles and
   // rates (all of a fixed-base multibody's state in Bullet: no contacts, no
   // warm-started constraints, no sleeping), the pin, the load and the
-  // running works. A rig built from the same config and given it steps on
-  // bit for bit.
+  // running works; with a compliant chassis (stiffness > 0 in the config,
+  // which is part of a checkpoint) also the chassis joint's position and
+  // rate, its pin, its damper's work and its peak, after the rest, so that
+  // a rigid-pivot rig's state is the one of before. A rig built from the
+  // same config and given it steps on bit for bit.
   void save_state(state::Writer& w) const;
   void load_state(state::Reader& r);
 

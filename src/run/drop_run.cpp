@@ -406,6 +406,12 @@ DropRunResult DropRun::execute() {
                {"peak_rss_mb", peak_rss_mb()},
                {"stage_seconds_by_phase", stage_seconds_by_phase_json(drop)}};
   if (!r.identified_note.empty()) sum.extra["identified_note"] = r.identified_note;
+  // The compliant chassis, where configured (docs/rig.md); absent: a rigid pivot.
+  if (cfg_.rig.chassis_stiffness_n_per_m > 0.0)
+    sum.extra["rig_chassis"] = {{"stiffness_n_per_m", cfg_.rig.chassis_stiffness_n_per_m},
+                                {"mass_kg", cfg_.rig.chassis_mass_kg},
+                                {"damping_ns_per_m", cfg_.rig.chassis_damping_ns_per_m},
+                                {"max_abs_displacement_since_release_m", drop.rig().chassis_max_abs_displacement_m()}};
   sum.extra["mode"] = io::to_string(cfg_.drop.mode);
   sum.extra["gravity_mps2"] = cfg_.gravity_magnitude_mps2();  // |g|, m/s^2
   if (cfg_.drop.mode == wheel::TestMode::spin) sum.extra["charge"] =

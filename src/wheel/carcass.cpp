@@ -44,6 +44,14 @@ std::vector<double> link_widths_m(const CarcassMesh& m) {
   auto at = [&](int im, int ia) { return m.nodes_m[m.node(im, ((ia % na) + na) % na, na)]; };
   std::vector<double> w(m.links.size());
   for (std::size_t l = 0; l < m.links.size(); ++l) {
+    if (l >= m.diagonal_links_begin) {
+      // A shear diagonal: the quad's mail shared by its two diagonals, as a
+      // strip across the diagonal (area / 2 over its length). ASSUMED: the
+      // locked weave passes the load along the diagonal as the rings along a
+      // side do.
+      w[l] = 0.5 * m.diagonal_quad_area_m2[l - m.diagonal_links_begin] / m.link_rest_m[l];
+      continue;
+    }
     const auto a = static_cast<int>(m.links[l][0]), b = static_cast<int>(m.links[l][1]);
     const int ima = a / na, ia = a % na, imb = b / na;
     if (ima == imb) {  // around, on an inner row: half the meridian segments on each side

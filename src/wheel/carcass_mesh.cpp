@@ -13,24 +13,41 @@ CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
     throw std::invalid_argument("carcass: need outer radius > rim radius > 0 and a bead width > 0");
   if (g.segments_around < 8 || g.segments_meridian < 2)
     throw std::invalid_argument("carcass: need at least 8 segments around and 2 along the meridian");
+  if (!(g.shear_lock_angle_deg >= 0.0 && g.shear_lock_angle_deg < 90.0))
+    throw std::invalid_argument("carcass: the shear lock angle must be in [0, 90) degrees");
   const double ro = g.outer_radius_m, rr = g.rim_radius_m, b = g.bead_half_width_m;
+  const bool out_of_round = g.out_of_round_order > 0 && g.out_of_round_amplitude_m != 0.0;
+  if (g.out_of_round_order < 0 || !std::isfinite(g.out_of_round_amplitude_m) ||
+      !(std::fabs(g.out_of_round_amplitude_m) < ro - rr))
+    throw std::invalid_argument("carcass: the out-of-round order must be >= 0 and its amplitude below the outer "
+                                "radius minus the rim's");
+  // The circle through (rr, -b), (tread, 0), (rr, b) in the (radius, z)
+  // plane, its centre on z = 0: (tread - rc)^2 = (rr - rc)^2 + b^2.
+  struct Arc { double rc, rho, phi_max; };
+  const auto arc_of = [rr, b](double tread) {
+    const double rc = (tread * tread - rr * rr - b * b) / (2.0 * (tread - rr));
+    return Arc{rc, tread - rc, std::atan2(b, rr - rc)};  // phi_max in (0, pi)
+  };
   CarcassMesh m;
-  // Circle through (rr, -b), (ro, 0), (rr, b) in the (radius, z) plane, its
-  // centre on z = 0: (ro - rc)^2 = (rr - rc)^2 + b^2.
-  const double rc = (ro * ro - rr * rr - b * b) / (2.0 * (ro - rr));
-  const double rho = ro - rc;
-  const double phi_max = std::atan2(b, rr - rc);  // in (0, pi)
-  m.arc_centre_radius_m = rc;
-  m.arc_radius_m = rho;
-  m.arc_half_angle_rad = phi_max;
+  const Arc smallest = arc_of(out_of_round ? ro - std::fabs(g.out_of_round_amplitude_m) : ro);
+  m.arc_centre_radius_m = smallest.rc;
+  m.arc_radius_m = smallest.rho;
+  m.arc_half_angle_rad = smallest.phi_max;
   const int na = g.segments_around, nm = g.segments_meridian;
   m.around = na;
   m.meridian_segments = nm;
   const double pi = units::kPi;
+  std::vector<Arc> arcs(static_cast<std::size_t>(na));
+  for (int ia = 0; ia < na; ++ia) {
+    const double th = 2.0 * pi * ia / na;
+    arcs[static_cast<std::size_t>(ia)] =
+        arc_of(out_of_round ? ro + g.out_of_round_amplitude_m * std::cos(g.out_of_round_order * th) : ro);
+  }
   for (int im = 0; im <= nm; ++im) {
-    const double phi = -phi_max + 2.0 * phi_max * im / nm;
-    const double r = rc + rho * std::cos(phi), z = rho * std::sin(phi);
     for (int ia = 0; ia < na; ++ia) {
+      const Arc& A = arcs[static_cast<std::size_t>(ia)];
+      const double phi = -A.phi_max + 2.0 * A.phi_max * im / nm;
+      const double r = A.rc + A.rho * std::cos(phi), z = A.rho * std::sin(phi);
       const double th = 2.0 * pi * ia / na;
       m.nodes_m.push_back({r * std::cos(th), r * std::sin(th), z});
       m.on_bead.push_back(im == 0 || im == nm ? 1 : 0);
@@ -53,6 +70,26 @@ CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
         m.triangles.push_back({q, q1, p1});
       }
     }
+  m.diagonal_links_begin = m.links.size();
+  if (g.shear_lock_angle_deg > 0.0) {
+    const double sin_lock = std::sin(g.shear_lock_angle_deg * pi / 180.0);
+    for (int im = 0; im < nm; ++im)
+      for (int ia = 0; ia < na; ++ia) {
+        const std::uint32_t p = m.node(im, ia, na), q = m.node(im, (ia + 1) % na, na);
+        const std::uint32_t p1 = m.node(im + 1, ia, na), q1 = m.node(im + 1, (ia + 1) % na, na);
+        const k::Vec3 xp = m.nodes_m[p], xq = m.nodes_m[q], xp1 = m.nodes_m[p1], xq1 = m.nodes_m[q1];
+        // Sides: the mean of the two around and of the two meridian edges.
+        const double side_around = 0.5 * (k::norm(xq - xp) + k::norm(xq1 - xp1));
+        const double side_meridian = 0.5 * (k::norm(xp1 - xp) + k::norm(xq1 - xq));
+        const double area = 0.5 * (k::norm(k::cross(xq - xp, xp1 - xp)) + k::norm(k::cross(xq1 - xq, xp1 - xq)));
+        for (const auto [u, v] : {std::array<std::uint32_t, 2>{p, q1}, std::array<std::uint32_t, 2>{q, p1}}) {
+          const double d0 = k::norm(m.nodes_m[v] - m.nodes_m[u]);
+          m.links.push_back({u, v});
+          m.link_rest_m.push_back(std::sqrt(d0 * d0 + 2.0 * side_around * side_meridian * sin_lock));
+          m.diagonal_quad_area_m2.push_back(area);
+        }
+      }
+  }
   return m;
 }
 

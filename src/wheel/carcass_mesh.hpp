@@ -25,6 +25,22 @@ struct CarcassGeometry {
   double bead_half_width_m = 0.1016;
   int segments_around = 64;    // circumferential divisions
   int segments_meridian = 24;  // divisions from bead to bead
+  // In-plane shear of the mail (a quad net of around and meridian links
+  // alone is a mechanism in shear: a cell folds to a rhombus at no cost).
+  // 0: no shear resistance (the links above only). > 0: each quad also gets
+  // its two diagonals as tension-only links, each slack until the quad has
+  // sheared by this angle from its as-built right angle in the sense that
+  // lengthens it, then taut: the angle at which a ring weave locks (its
+  // rings jam). The quad's diagonals as built are d0; at shear gamma the
+  // lengthened one is sqrt(d0^2 + 2 a b sin gamma) for sides a, b.
+  double shear_lock_angle_deg = 0.0;
+  // An out-of-round carcass as built: the tread radius around the wheel is
+  // outer_radius_m + out_of_round_amplitude_m cos(out_of_round_order theta),
+  // each meridian the circular arc through the beads and its own tread
+  // point, and the links at rest in that shape (the thesis's video shows two
+  // bulges: order 2). Order 0 or amplitude 0: round (the present shape).
+  int out_of_round_order = 0;
+  double out_of_round_amplitude_m = 0.0;
 };
 
 struct CarcassMesh {
@@ -33,9 +49,17 @@ struct CarcassMesh {
   std::vector<std::uint8_t> on_bead;            // 1 for the nodes clamped to the rim
   std::vector<std::array<std::uint32_t, 2>> links;
   std::vector<double> link_rest_m;
+  // The first `diagonal_links_begin` links run around or along the
+  // meridian; those from there on are the quads' diagonals (shear locks),
+  // two per quad, in quad order.
+  std::size_t diagonal_links_begin = 0;
+  std::vector<double> diagonal_quad_area_m2;  // per diagonal link: the area of its quad (for its width)
   std::vector<std::array<std::uint32_t, 3>> triangles;  // normals point out of the tyre
   // The meridian arc: centre radius r_c (in the wheel plane z = 0), radius
-  // rho, half angle phi_max (bead at phi = +-phi_max, tread at 0).
+  // rho, half angle phi_max (bead at phi = +-phi_max, tread at 0). For an
+  // out-of-round carcass, the smallest meridian's (tread radius
+  // outer_radius_m - |amplitude|): the section that every meridian encloses,
+  // inside which the fill is placed.
   double arc_centre_radius_m = 0, arc_radius_m = 0, arc_half_angle_rad = 0;
   double developed_width_m() const { return 2.0 * arc_radius_m * arc_half_angle_rad; }
   std::uint32_t node(int meridian, int index_around, int n_around) const {

@@ -11,8 +11,13 @@ namespace pfw::wheel {
 
 namespace {
 
-rig::RigConfig rig_config(const WheelRunConfig& cfg, const RimPose& start, const Carcass& carcass, double step_s) {
+rig::RigConfig rig_config(const WheelRunConfig& cfg, const RimPose& start, const WheelModel& model) {
+  const Carcass& carcass = *model.carcass;
+  const double step_s = model.time_step.step_s;
   rig::RigConfig r = cfg.rig;
+  // What the DEM hangs on the hub (the charge, the carcass but its beads):
+  // the chassis spring carries it too at the start (its preload).
+  r.chassis_carried_mass_kg = model.charge_mass_kg + carcass.total_mass_kg() - carcass.bead_mass_kg();
   r.hub_start_m = start.centre_m;
   r.pivot_m = start.centre_m + cfg.rig.pivot_m;  // the config gives it relative to the hub at the hold
   // The beads' nodes ride with the rim (chainmail.hpp): their mass is the hub's.
@@ -67,7 +72,7 @@ const char* phase_name(DropPhase p) {
 
 RollingDrop::RollingDrop(const WheelRunConfig& cfg)
     : cfg_(cfg), model_(build_wheel(cfg, start_pose(cfg))),
-      rig_(rig_config(cfg, start_pose(cfg), *model_.carcass, model_.time_step.step_s),
+      rig_(rig_config(cfg, start_pose(cfg), model_),
            k::Vec3{cfg.gravity_mps2[0], cfg.gravity_mps2[1], cfg.gravity_mps2[2]}) {
   pose_ = pose_of(rig_.hub());
   rig_.set_held(true);
@@ -330,7 +335,8 @@ SystemEnergy RollingDrop::energy() const {
   s.elastic_j = e.elastic_total_j() + c.elastic_links_j + c.elastic_contacts_j;
   s.dissipated_spheres_j = e.dissipated_total_j();
   s.dissipated_carcass_j = c.dissipated_links_j + c.dissipated_contacts_j;
-  s.dissipated_j = s.dissipated_spheres_j + s.dissipated_carcass_j;
+  s.dissipated_rig_j = -r.chassis_damper_work_j;
+  s.dissipated_j = s.dissipated_spheres_j + s.dissipated_carcass_j + s.dissipated_rig_j;
   s.stiffness_work_j = e.work_by_stiffness_change_j + c.stiffness_work_j;
   s.motor_work_j = r.motor_work_j;
   return s;

@@ -66,6 +66,7 @@ struct SystemEnergy {
   double motor_work_j = 0;
   double spheres_kinetic_j = 0, carcass_kinetic_j = 0, rig_kinetic_j = 0;
   double dissipated_spheres_j = 0, dissipated_carcass_j = 0;
+  double dissipated_rig_j = 0;  // the chassis dashpot's (rig.chassis_damping_ns_per_m; 0 without)
   double balance_j() const { return kinetic_j + potential_j + elastic_j + dissipated_j - stiffness_work_j - motor_work_j; }
 };
 

@@ -47,6 +47,17 @@ struct CarcassConfig {
   double bead_half_width_m = 0.1016;
   int segments_around = 64;
   int segments_meridian = 24;
+  // In-plane shear of the mail (carcass_mesh.hpp): 0 none (a quad net is a
+  // mechanism in shear, the present behaviour); > 0 each quad's diagonals
+  // lock once it has sheared this many degrees. ASSUMED where set: a 4-in-1
+  // weave of 4 mm rings jams at a few tens of degrees (no figure in the
+  // thesis); an ingredient to try, not a measured property.
+  double shear_lock_angle_deg = 0.0;
+  // An out-of-round carcass as built (carcass_mesh.hpp): the tread radius
+  // varies as outer_radius_m + amplitude cos(order theta). The thesis's video
+  // shows two bulges (order 2; no amplitude given: ASSUMED where set). 0: round.
+  int out_of_round_order = 0;
+  double out_of_round_amplitude_m = 0.0;
   // ASSUMED: 5 kg/m^2 for a stainless 4 mm-ring mesh; with the 12.5 kg rim
   // and hub (rig.hpp) and 900 kg/m^3 spheres the 90 % wheel weighs 34.5 kg
   // (thesis, Table 4-1: 34.55 kg) and the 80 % wheel 32.5 kg (32.88 kg).

@@ -92,6 +92,9 @@ CarcassGeometry carcass_geometry(const WheelRunConfig& cfg) {
   g.bead_half_width_m = cfg.carcass.bead_half_width_m;
   g.segments_around = cfg.carcass.segments_around;
   g.segments_meridian = cfg.carcass.segments_meridian;
+  g.shear_lock_angle_deg = cfg.carcass.shear_lock_angle_deg;
+  g.out_of_round_order = cfg.carcass.out_of_round_order;
+  g.out_of_round_amplitude_m = cfg.carcass.out_of_round_amplitude_m;
   return g;
 }
 

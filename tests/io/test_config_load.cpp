@@ -401,5 +401,65 @@ TEST(WheelConfig, TheShippedConfigsLoad) {
   EXPECT_EQ(n, 9);  // eight thesis conditions and small.yaml
 }
 
+// The rig's chassis compliance: off by default, read when given, and a
+// stiffness without a mass refused at the mass, naming the stiffness.
+TEST(WheelConfig, ChassisComplianceKeys) {
+  const auto small = std::filesystem::path(PFW_SOURCE_DIR) / "configs/rdt/small.yaml";
+  const wheel::WheelRunConfig d = load_wheel_config(small);
+  EXPECT_EQ(d.rig.chassis_stiffness_n_per_m, 0.0);
+  EXPECT_EQ(d.rig.chassis_mass_kg, 0.0);
+  EXPECT_EQ(d.rig.chassis_damping_ns_per_m, 0.0);
+  const wheel::WheelRunConfig c = load_wheel_config(
+      small, {"rig.chassis_stiffness_n_per_m=36513", "rig.chassis_mass_kg=60", "rig.chassis_damping_ns_per_m=700"});
+  EXPECT_EQ(c.rig.chassis_stiffness_n_per_m, 36513.0);
+  EXPECT_EQ(c.rig.chassis_mass_kg, 60.0);
+  EXPECT_EQ(c.rig.chassis_damping_ns_per_m, 700.0);
+  try {
+    load_wheel_config(small, {"rig.chassis_stiffness_n_per_m=36513"});
+    ADD_FAILURE() << "a chassis stiffness without a chassis mass was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "rig.chassis_mass_kg");
+    EXPECT_EQ(e.value(), "0");
+    EXPECT_NE(e.rule().find("must be > 0 when rig.chassis_stiffness_n_per_m > 0 (= 36513 N/m)"), std::string::npos)
+        << e.rule();
+  }
+  try {
+    load_wheel_config(small, {"rig.chassis_damping_ns_per_m=-1"});
+    ADD_FAILURE() << "a negative chassis damping was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.where().find("rig.chassis_damping_ns_per_m"), std::string::npos) << e.what();
+  }
+}
+
+// The carcass's shape ingredients: off by default; an out-of-round
+// amplitude that would put the tread on the rim refused, naming the bound.
+TEST(WheelConfig, CarcassShapeIngredientKeys) {
+  const auto small = std::filesystem::path(PFW_SOURCE_DIR) / "configs/rdt/small.yaml";
+  const wheel::WheelRunConfig d = load_wheel_config(small);
+  EXPECT_EQ(d.carcass.shear_lock_angle_deg, 0.0);
+  EXPECT_EQ(d.carcass.out_of_round_order, 0);
+  EXPECT_EQ(d.carcass.out_of_round_amplitude_m, 0.0);
+  const wheel::WheelRunConfig c = load_wheel_config(
+      small, {"carcass.shear_lock_angle_deg=30", "carcass.out_of_round_order=2", "carcass.out_of_round_amplitude_m=0.01"});
+  EXPECT_EQ(c.carcass.shear_lock_angle_deg, 30.0);
+  EXPECT_EQ(c.carcass.out_of_round_order, 2);
+  EXPECT_EQ(c.carcass.out_of_round_amplitude_m, 0.01);
+  try {
+    load_wheel_config(small, {"carcass.out_of_round_amplitude_m=-0.2"});
+    ADD_FAILURE() << "an amplitude reaching the rim was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "carcass.out_of_round_amplitude_m");
+    EXPECT_EQ(e.value(), "-0.2");
+    EXPECT_NE(e.rule().find("must be below carcass.outer_radius_m - rim.radius_m (= 0.1778 m)"), std::string::npos)
+        << e.rule();
+  }
+  try {
+    load_wheel_config(small, {"carcass.shear_lock_angle_deg=90"});
+    ADD_FAILURE() << "a lock angle of 90 degrees was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.where().find("carcass.shear_lock_angle_deg"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace pfw::io

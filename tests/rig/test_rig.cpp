@@ -5,7 +5,9 @@
 // coupling will hand over its loads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -555,6 +557,301 @@ TEST(RigConfigCheck, DefaultsAndRefusals) {
   refuses([](RigConfig& c) { c.arm_inertia_kgm2 = std::nan(""); }, "arm_inertia_kgm2");
   refuses([](RigConfig& c) { c.motor_max_torque_nm = -1; }, "motor_max_torque_nm");
   refuses([](RigConfig& c) { c.accelerometer_fraction = 0; }, "accelerometer_fraction");
+  refuses([](RigConfig& c) { c.chassis_stiffness_n_per_m = -1; }, "chassis_stiffness_n_per_m");
+  refuses([](RigConfig& c) { c.chassis_stiffness_n_per_m = std::nan(""); }, "chassis_stiffness_n_per_m");
+  refuses([](RigConfig& c) { c.chassis_stiffness_n_per_m = 3.6e4; }, "chassis_mass_kg");  // no mass on the spring
+  refuses([](RigConfig& c) { c.chassis_mass_kg = -60; }, "chassis_mass_kg");
+  refuses([](RigConfig& c) { c.chassis_damping_ns_per_m = -1; }, "chassis_damping_ns_per_m");
+}
+
+// ---- Chassis compliance ---------------------------------------------------------
+
+// FNV-1a of raw bytes: a stored fingerprint of a run.
+std::uint64_t fnv1a(const void* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+// The held-rig state after a release, a fall and loads, archived.
+std::string archived_state(RigConfig cfg) {
+  cfg.rpm = 87;
+  Rig rig(cfg, kGravity);
+  for (int i = 0; i < 3000; ++i) {
+    if (i == 1000) rig.set_held(false);
+    rig.set_load({1, -2, 0}, 3);
+    rig.step();
+  }
+  state::Writer w;
+  rig.save_state(w);
+  return w.bytes();
+}
+
+// The defaults are the rig of before, bit for bit: the fingerprints of
+// trace() (60000 steps: hold, release, fall, impact, bounces, with pad,
+// friction and motor) and of an archived state were recorded from the build
+// before the chassis existed (x86-64, gcc, -ffp-contract=off: the rig's
+// arithmetic is IEEE and fixed; another compiler or CPU may round
+// differently, and then these two constants are that platform's to record).
+// Equal archives also mean no extra Bullet link and no extra field, so the
+// rigid rigs' old checkpoints load. A chassis mass and damping without a
+// stiffness are ignored.
+TEST(RigChassis, RigidByDefaultIsTheRigOfBefore) {
+  constexpr std::uint64_t kTraceBefore = 0x8f81765fb484791full, kStateBefore = 0x0f1423b63c0681d4ull;
+  const std::vector<double> t = trace(60000);
+  EXPECT_EQ(fnv1a(t.data(), t.size() * sizeof(double)), kTraceBefore);
+  const std::string st = archived_state(RigConfig{});
+  EXPECT_EQ(st.size(), 629u);
+  EXPECT_EQ(fnv1a(st.data(), st.size()), kStateBefore);
+  RigConfig ignored;
+  ignored.chassis_mass_kg = 60;
+  ignored.chassis_damping_ns_per_m = 500;
+  EXPECT_EQ(archived_state(ignored), st);
+  Rig rig(ignored, kGravity);
+  rig.set_held(false);
+  for (int i = 0; i < 1000; ++i) rig.step();
+  EXPECT_EQ(rig.chassis_displacement_m(), 0.0);
+  EXPECT_EQ(rig.chassis_max_abs_displacement_m(), 0.0);
+  EXPECT_EQ(rig.energy().chassis_spring_j, 0.0);
+  EXPECT_EQ(rig.energy().chassis_damper_work_j, 0.0);
+}
+
+// ASSUMED: a 60 kg chassis corner (docs/rig.md), its spring set for a
+// 3.5 Hz mode of the held rig, sqrt(k / (m_chassis + m_arm + m_hub)) / 2 pi.
+RigConfig chassis_config(double damping_ratio_held) {
+  RigConfig c;
+  c.chassis_mass_kg = 60;
+  const double m_total = c.chassis_mass_kg + c.arm_mass_kg + c.hub_mass_kg;
+  const double w = 2 * std::numbers::pi * 3.5;
+  c.chassis_stiffness_n_per_m = m_total * w * w;
+  c.chassis_damping_ns_per_m = 2 * damping_ratio_held * std::sqrt(c.chassis_stiffness_n_per_m * m_total);
+  return c;
+}
+
+// Zero crossings of a sampled signal, linearly interpolated, s.
+std::vector<double> zero_crossings(const std::vector<double>& x, double dt) {
+  std::vector<double> t;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i)
+    if ((x[i] < 0) != (x[i + 1] < 0)) t.push_back((double(i) + x[i] / (x[i] - x[i + 1])) * dt);
+  return t;
+}
+// Frequency from the crossings over whole periods, at most `periods` of them, Hz.
+double crossing_frequency_hz(const std::vector<double>& tc, std::size_t periods) {
+  const std::size_t n = std::min(periods, (tc.size() - 1) / 2);
+  return double(n) / (tc[2 * n] - tc[0]);
+}
+
+// The two vertical modes of the released rig with its hub on a ground spring
+// K_g (set_load, from hub() every step): the chassis q and the hub's height
+// over the pivot u (= L sin(phi), the arm horizontal at equilibrium). Small
+// motions about it:
+//   M = [[m_c + m_arm + m_hub, S], [S, m_eff]],  K = [[k + K_g, K_g], [K_g, K_g]]
+// with S = m_hub + f m_arm (effective_vertical_weight_n() / g) and m_eff =
+// effective_vertical_mass_kg(); det(K - w^2 M) = 0 gives the two. The ground
+// spring's rest is placed so that the equilibrium has the arm horizontal
+// (q_eq = g S / k, u_eq = 0) and the rig starts, pinned, at q = u = 0: both
+// modes ring, and each modal coordinate phi_i^T M (x - x_eq) is a single
+// cosine whose zero crossings time its frequency.
+struct ModeResult { double f_hz[2], f_analytic_hz[2], phi_max_rad, identity_err; };
+ModeResult chassis_modes(double ground_hz, double step_s) {
+  RigConfig cfg = chassis_config(0);
+  cfg.step_s = step_s;
+  cfg.pivot_m = cfg.hub_start_m + k::Vec3{-0.40, 0, 0};  // the arm horizontal at the start
+  Rig rig(cfg, kGravity);
+  const double mt = cfg.chassis_mass_kg + cfg.arm_mass_kg + cfg.hub_mass_kg;
+  const double s = rig.effective_vertical_weight_n() / kG, me = rig.effective_vertical_mass_kg();
+  const double k = cfg.chassis_stiffness_n_per_m, kg = me * std::pow(2 * std::numbers::pi * ground_hz, 2);
+  const double a = mt * me - s * s, b = mt * kg + me * (k + kg) - 2 * s * kg, c = k * kg;
+  const double disc = std::sqrt(b * b - 4 * a * c), lambda[2] = {(b - disc) / (2 * a), (b + disc) / (2 * a)};
+  const double q_eq = kG * s / k, y0 = cfg.hub_start_m.y, y_rest = y0 + q_eq + kG * s / kg;
+  double phi[2][2];
+  for (int i = 0; i < 2; ++i) {  // (K - lambda M) phi = 0, its first row
+    phi[i][0] = kg - lambda[i] * s;
+    phi[i][1] = -(k + kg - lambda[i] * mt);
+  }
+
+  // Pinned, the chassis stays at its start under any load.
+  rig.set_load({0, -500, 0}, 0);
+  for (int i = 0; i < 100; ++i) rig.step();
+  EXPECT_EQ(rig.chassis_displacement_m(), 0.0);
+  EXPECT_EQ(rig.hub().centre_m.y, y0);
+
+  rig.set_held(false);
+  const double f = cfg.accelerometer_fraction;
+  const auto n = std::lround(2.7 / step_s);  // 10 periods of the slow mode (3.9 Hz) and some
+  std::vector<double> eta[2];
+  ModeResult r{};
+  double q_prev = 0, dq_prev = 0, a_scale = 0;
+  for (long i = 0; i < n; ++i) {
+    const HubState h = rig.hub();
+    rig.set_load({0, kg * (y_rest - h.centre_m.y), 0}, 0);
+    rig.step();
+    const double q = rig.chassis_displacement_m(), u = rig.hub().centre_m.y - y0 - q;
+    const double x[2] = {q - q_eq, u};
+    for (int m = 0; m < 2; ++m)
+      eta[m].push_back(phi[m][0] * (mt * x[0] + s * x[1]) + phi[m][1] * (s * x[0] + me * x[1]));
+    r.phi_max_rad = std::max(r.phi_max_rad, std::fabs(rig.arm_angle_rad()));
+    // The accelerometer is a point of the arm between the moving pivot and
+    // the hub: its reading is (1 - f) a_pivot + f a_hub, a_pivot the chassis's
+    // (its rate is its last step's displacement / dt in semi-implicit Euler).
+    const double dq = q - q_prev, a_pivot = (dq - dq_prev) / (step_s * step_s);
+    if (i > 0) {
+      const double expected = (1 - f) * a_pivot + f * rig.hub().acceleration_mps2.y;
+      r.identity_err = std::max(r.identity_err, std::fabs(rig.accelerometer_vertical_mps2() - expected));
+      a_scale = std::max(a_scale, std::fabs(expected));
+    }
+    q_prev = q, dq_prev = dq;
+  }
+  r.identity_err /= a_scale;
+  for (int m = 0; m < 2; ++m) {
+    r.f_hz[m] = crossing_frequency_hz(zero_crossings(eta[m], step_s), 10);
+    r.f_analytic_hz[m] = std::sqrt(lambda[m]) / (2 * std::numbers::pi);
+  }
+  std::printf("[ rig ] chassis modes, hub on a %.0f Hz ground spring (k %.0f N/m, K_g %.0f N/m, dt %.0e s): "
+              "%.6f Hz vs %.6f Hz (%+.2e), %.6f Hz vs %.6f Hz (%+.2e); held-rig mode %.4f Hz; arm swing %.2e rad; "
+              "accelerometer identity %.1e\n",
+              ground_hz, k, kg, step_s, r.f_hz[0], r.f_analytic_hz[0], r.f_hz[0] / r.f_analytic_hz[0] - 1, r.f_hz[1],
+              r.f_analytic_hz[1], r.f_hz[1] / r.f_analytic_hz[1] - 1, std::sqrt(k / mt) / (2 * std::numbers::pi),
+              r.phi_max_rad, r.identity_err);
+  return r;
+}
+
+// Two ground springs: a stiff one (the pad of the LSDOF tests, 15 Hz on
+// m_eff), where the chassis mode is that of the hub held still,
+// k / (M - 2 S + m_eff), and a soft one (4 Hz), near the chassis's own
+// frequency, where the two modes repel each other and the off-diagonal S is
+// what sets them. (Measured: a 0.80 m arm, half the swing, cuts both
+// deviations 4.0-fold.) Tolerance: semi-implicit Euler's frequency error is
+// (w dt)^2 / 24 (2e-7 at 16 Hz and 20 us) and the crossings' timing over 10
+// periods ~1e-6, together within 1e-5; the rest is the geometry the linear
+// model drops, the arm's swing phi (the moment arms' cos phi, the hub's arc),
+// which shifts the frequencies by at most sin^2(phi_max) / 2, as in the LSDOF
+// tests. The chassis rises by q_eq = 3.8 mm once the ground spring takes
+// the hub's share, which swings the arm 1.9e-2 rad with the stiff spring:
+// the bound is then 1.9e-4, still 40 times below what a kilogram missing
+// from the ~61 kg of the chassis mode would shift (8e-3).
+TEST(RigChassis, ModesMatchTheTwoMassModel) {
+  for (const double ground_hz : {15.0, 4.0}) {
+    const ModeResult r = chassis_modes(ground_hz, 2e-5);
+    const double geometry = 0.5 * std::sin(r.phi_max_rad) * std::sin(r.phi_max_rad);
+    EXPECT_LT(geometry, 2.5e-4);
+    for (int m = 0; m < 2; ++m)
+      EXPECT_NEAR(r.f_hz[m] / r.f_analytic_hz[m], 1.0, 1e-5 + geometry) << ground_hz << " Hz, mode " << m;
+    // Kinematics: the accelerometer carries the chassis's motion, to rounding
+    // (the finite differences of q: ~1e-17 m over dt^2 = 1e-10 s^2).
+    EXPECT_LT(r.identity_err, 1e-6);
+  }
+}
+
+// The drop of the energy test on the compliant chassis, damped (zeta 0.2 of
+// the held-rig mode): 131 rpm, the 15 Hz zeta 0.2 pad the hub bounces on,
+// tread friction; 0.05 s held, 0.6 s after the release. The balance with the
+// chassis: kinetic + potential (chassis spring included) - motor - load - pin
+// - damper work, constant but for the integration error.
+struct ChassisEnergyRun {
+  double residual_j = 0, max_residual_j = 0;  // the balance's drift from the start: at the end, largest
+  double exchanged_j = 0;                     // |motor| + |load| + |damper| works: the energy handled
+  double damper_j = 0, spring_j = 0, max_chassis_m = 0;
+};
+ChassisEnergyRun chassis_energy_run(double step_s) {
+  constexpr double kMu = 0.3, kTreadRadius_m = 0.3048;
+  RigConfig cfg = chassis_config(0.2);
+  cfg.rpm = 131;
+  cfg.step_s = step_s;
+  Rig rig(cfg, kGravity);
+  const Pad pad = pad_for(rig, 15.0, 0.2);
+  const RigEnergy e0 = rig.energy();
+  const double e0_j = e0.kinetic_j + e0.potential_j;
+  ChassisEnergyRun out;
+  const auto steps = [&](double duration_s) {
+    const auto n = std::lround(duration_s / step_s);
+    for (long i = 0; i < n; ++i) {
+      const double fy = pad.force_y_n(rig.hub());
+      rig.set_load({-kMu * fy, fy, 0}, -kMu * kTreadRadius_m * fy);
+      rig.step();
+      const RigEnergy e = rig.energy();
+      out.residual_j = e.kinetic_j + e.potential_j - e.motor_work_j - e.load_work_j - e.pin_work_j -
+                       e.chassis_damper_work_j - e0_j;
+      out.max_residual_j = std::max(out.max_residual_j, std::fabs(out.residual_j));
+    }
+  };
+  steps(0.05);
+  rig.set_held(false);
+  steps(0.6);
+  const RigEnergy e = rig.energy();
+  out.exchanged_j = std::fabs(e.motor_work_j) + std::fabs(e.load_work_j) + std::fabs(e.chassis_damper_work_j);
+  out.damper_j = e.chassis_damper_work_j;
+  out.spring_j = e.chassis_spring_j;
+  out.max_chassis_m = rig.chassis_max_abs_displacement_m();
+  return out;
+}
+
+// Tolerances as in the rigid rig's energy test: the drift within 1e-3 of
+// the energy handled, and first order (halving with the step, +-10 %).
+TEST(RigChassis, EnergyBalanceClosesWithTheChassis) {
+  const ChassisEnergyRun a = chassis_energy_run(5e-6), b = chassis_energy_run(2.5e-6);
+  for (const ChassisEnergyRun* r : {&a, &b})
+    std::printf("[ rig ] chassis energy: residual %.3e J (max %.3e J) of %.3f J handled; damper work %.4f J, "
+                "spring %.4f J, chassis peak %.3f mm\n", r->residual_j, r->max_residual_j, r->exchanged_j,
+                r->damper_j, r->spring_j, 1e3 * r->max_chassis_m);
+  std::printf("[ rig ] chassis energy 5 us / 2.5 us: residual %.3f, max %.3f\n", a.residual_j / b.residual_j,
+              a.max_residual_j / b.max_residual_j);
+  // The chassis took part: it moved by millimetres and its damper took joules.
+  EXPECT_GT(a.max_chassis_m, 1e-3);
+  EXPECT_LT(a.damper_j, -0.5);
+  EXPECT_LT(a.max_residual_j, 1e-3 * a.exchanged_j);
+  EXPECT_NEAR(a.residual_j / b.residual_j, 2.0, 0.2);
+  EXPECT_NEAR(a.max_residual_j / b.max_residual_j, 2.0, 0.2);
+}
+
+// A checkpoint of the compliant rig (mid-contact, the chassis moving) loads
+// into a rig of the same config and steps on bit for bit; a rigid rig's
+// archive does not fit a compliant one (the config is part of a
+// checkpoint's identity), nor the other way round.
+std::vector<double> chassis_trace(Rig& rig, const Pad& pad, int steps) {
+  std::vector<double> out;
+  for (int i = 0; i < steps; ++i) {
+    const double fy = pad.force_y_n(rig.hub());
+    rig.set_load({-0.3 * fy, fy, 0}, -0.1 * fy);
+    rig.step();
+    const HubState g = rig.hub();
+    const RigEnergy e = rig.energy();
+    for (double v : {g.centre_m.x, g.centre_m.y, g.velocity_mps.y, g.acceleration_mps2.y, g.angle_rad,
+                     g.angular_velocity_radps, rig.arm_angle_rad(), rig.accelerometer_vertical_mps2(),
+                     rig.chassis_displacement_m(), rig.chassis_max_abs_displacement_m(), rig.motor_torque_nm(),
+                     e.kinetic_j, e.potential_j, e.load_work_j, e.chassis_spring_j, e.chassis_damper_work_j})
+      out.push_back(v);
+  }
+  return out;
+}
+
+TEST(RigChassis, CheckpointStepsOnBitForBit) {
+  RigConfig cfg = chassis_config(0.1);
+  cfg.rpm = 87;
+  Rig a(cfg, kGravity);
+  const Pad pad = pad_for(a, 15.0, 0.2);
+  a.set_held(false);
+  chassis_trace(a, pad, 40000);  // 0.2 s: the fall and the first contact (touch at ~0.18 s)
+  ASSERT_NE(a.chassis_displacement_m(), 0.0);
+  state::Writer w;
+  a.save_state(w);
+  Rig b(cfg, kGravity);
+  state::Reader r(w.bytes(), "test");
+  b.load_state(r);
+  EXPECT_TRUE(r.at_end());
+  const std::vector<double> ta = chassis_trace(a, pad, 20000), tb = chassis_trace(b, pad, 20000);
+  ASSERT_EQ(ta.size(), tb.size());
+  EXPECT_EQ(std::memcmp(ta.data(), tb.data(), ta.size() * sizeof(double)), 0);
+
+  Rig rigid(RigConfig{}, kGravity);
+  state::Writer wr;
+  rigid.save_state(wr);
+  state::Reader r_rigid(wr.bytes(), "rigid");
+  EXPECT_THROW(b.load_state(r_rigid), state::MismatchError);  // no chassis fields in it
+  state::Reader r_compliant(w.bytes(), "compliant");
+  rigid.load_state(r_compliant);
+  EXPECT_FALSE(r_compliant.at_end());  // the chassis fields left over: a nested archive's next field fails
 }
 
 }  // namespace

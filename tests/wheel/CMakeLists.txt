@@ -10,3 +10,7 @@ set_tests_properties(wheel.link_law_two_steps PROPERTIES LABELS "long;wheel;phys
 add_test(NAME wheel.sag_two_moduli
          COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sag_two_moduli.py $<TARGET_FILE:pfwheel>)
 set_tests_properties(wheel.sag_two_moduli PROPERTIES LABELS "long;wheel;physics" TIMEOUT 1800)
+# Effects hidden in simulated "measured" data, traced back by pfwheel extend (issue 12 part 5; about 10 minutes on 2 cores).
+add_test(NAME wheel.hidden_effect
+         COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hidden_effect.py $<TARGET_FILE:pfwheel>)
+set_tests_properties(wheel.hidden_effect PROPERTIES LABELS "long;wheel;physics" TIMEOUT 3600)

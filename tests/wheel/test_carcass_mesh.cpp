@@ -123,5 +123,86 @@ TEST(CarcassMesh, RefusesAGeometryWithNoCarcass) {
   EXPECT_THROW(make_carcass_mesh(g), std::invalid_argument);
 }
 
+// The shear locks (shear_lock_angle_deg): off, the net is the around and
+// meridian links alone, as before; on, each quad gets two diagonals, slack
+// as built, that become taut when the quad shears past the lock angle in
+// the sense that lengthens each.
+TEST(CarcassMesh, ShearDiagonalsAreSlackUntilTheQuadShearsPastTheLockAngle) {
+  CarcassGeometry g;
+  const CarcassMesh plain = make_carcass_mesh(g);
+  EXPECT_EQ(plain.diagonal_links_begin, plain.links.size());
+  g.shear_lock_angle_deg = 30.0;
+  const CarcassMesh m = make_carcass_mesh(g);
+  const std::size_t quads = static_cast<std::size_t>(g.segments_around) * g.segments_meridian;
+  ASSERT_EQ(m.diagonal_links_begin, plain.links.size());
+  ASSERT_EQ(m.links.size(), plain.links.size() + 2 * quads);
+  for (std::size_t l = 0; l < plain.links.size(); ++l) {  // the other links unchanged, in the same order
+    EXPECT_EQ(m.links[l], plain.links[l]);
+    EXPECT_EQ(m.link_rest_m[l], plain.link_rest_m[l]);
+  }
+  for (std::size_t l = m.diagonal_links_begin; l < m.links.size(); ++l)  // slack as built
+    EXPECT_GT(m.link_rest_m[l], k::norm(m.nodes_m[m.links[l][1]] - m.nodes_m[m.links[l][0]]));
+  // A quad on the flank (meridian row 10, index 0), sheared in its own plane
+  // by gamma with its sides kept: the diagonal from p to q1 is
+  // sqrt(a^2 + b^2 + 2 a b sin gamma). The rest length must fall between
+  // gamma = 29 and 31 degrees: the quad is nearly flat (curvature changes
+  // d0^2 against a^2 + b^2 by ~1e-4 of it, where a degree of shear changes
+  // it by 2 a b cos 30 deg x 0.0175 ~ 1.5e-2 of it).
+  const int na = g.segments_around, im = 10;
+  const std::uint32_t p = m.node(im, 0, na), q = m.node(im, 1, na), p1 = m.node(im + 1, 0, na), q1 = m.node(im + 1, 1, na);
+  const double a = 0.5 * (k::norm(m.nodes_m[q] - m.nodes_m[p]) + k::norm(m.nodes_m[q1] - m.nodes_m[p1]));
+  const double b = 0.5 * (k::norm(m.nodes_m[p1] - m.nodes_m[p]) + k::norm(m.nodes_m[q1] - m.nodes_m[q]));
+  double rest = 0.0;
+  for (std::size_t l = m.diagonal_links_begin; l < m.links.size(); ++l)
+    if (m.links[l][0] == p && m.links[l][1] == q1) rest = m.link_rest_m[l];
+  ASSERT_GT(rest, 0.0);
+  auto sheared = [&](double gamma_deg) {
+    const double gm = gamma_deg * units::kPi / 180.0;
+    return std::sqrt(a * a + b * b + 2.0 * a * b * std::sin(gm));
+  };
+  EXPECT_LT(sheared(29.0), rest);
+  EXPECT_GT(sheared(31.0), rest);
+}
+
+// An out-of-round carcass (out_of_round_order, _amplitude_m): the tread
+// follows outer_radius + A cos(n theta) around the wheel, every meridian
+// still ends on the beads, the links are at rest in that shape, and the
+// section the mesh reports (for the fill) is the smallest one.
+TEST(CarcassMesh, OutOfRoundTreadFollowsItsHarmonicAndKeepsTheBeads) {
+  CarcassGeometry g;
+  const CarcassMesh round = make_carcass_mesh(g);
+  g.out_of_round_order = 2;
+  g.out_of_round_amplitude_m = 0.01;
+  const CarcassMesh m = make_carcass_mesh(g);
+  const int na = g.segments_around, nm = g.segments_meridian;
+  ASSERT_EQ(m.nodes_m.size(), round.nodes_m.size());
+  for (int ia = 0; ia < na; ++ia) {
+    const double th = 2.0 * units::kPi * ia / na;
+    const k::Vec3 tread = m.nodes_m[m.node(nm / 2, ia, na)];  // 24 segments: the middle row is the tread
+    // Exact but for rounding: the arc is built through this very point.
+    EXPECT_NEAR(std::hypot(tread.x, tread.y), g.outer_radius_m + 0.01 * std::cos(2.0 * th), 1e-12);
+    EXPECT_NEAR(tread.z, 0.0, 1e-12);
+    for (int im : {0, nm}) {
+      const k::Vec3 bead = m.nodes_m[m.node(im, ia, na)];
+      EXPECT_NEAR(std::hypot(bead.x, bead.y), g.rim_radius_m, 1e-12);
+      EXPECT_NEAR(std::fabs(bead.z), g.bead_half_width_m, 1e-12);
+    }
+  }
+  for (std::size_t l = 0; l < m.links.size(); ++l)
+    EXPECT_NEAR(m.link_rest_m[l], k::norm(m.nodes_m[m.links[l][1]] - m.nodes_m[m.links[l][0]]), 1e-15);
+  EXPECT_NEAR(m.arc_centre_radius_m + m.arc_radius_m, g.outer_radius_m - 0.01, 1e-12);
+  // Order 0 (or amplitude 0) is the round mesh, bit for bit.
+  g.out_of_round_order = 0;
+  const CarcassMesh r0 = make_carcass_mesh(g);
+  for (std::size_t i = 0; i < r0.nodes_m.size(); ++i) {
+    EXPECT_EQ(r0.nodes_m[i].x, round.nodes_m[i].x);
+    EXPECT_EQ(r0.nodes_m[i].y, round.nodes_m[i].y);
+    EXPECT_EQ(r0.nodes_m[i].z, round.nodes_m[i].z);
+  }
+  g.out_of_round_order = 2;
+  g.out_of_round_amplitude_m = g.outer_radius_m - g.rim_radius_m;  // the tread would reach the rim
+  EXPECT_THROW(make_carcass_mesh(g), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace pfw::wheel
