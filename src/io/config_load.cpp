@@ -313,6 +313,8 @@ const std::vector<std::pair<std::string, wheel::LinkLaw>> kLinkLaws{
     {"step_limited", wheel::LinkLaw::step_limited}, {"ring_geometry", wheel::LinkLaw::ring_geometry}};
 const std::vector<std::pair<std::string, wheel::CarcassModel>> kCarcassModels{
     {"rigid", wheel::CarcassModel::rigid}, {"chainmail", wheel::CarcassModel::chainmail}};
+const std::vector<std::pair<std::string, rig::MotorReaction>> kMotorReactions{
+    {"arm", rig::MotorReaction::arm}, {"ground", rig::MotorReaction::ground}};
 
 // Rules across the drop test's sections.
 void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std::string&) {
@@ -483,6 +485,10 @@ struct WheelSchema {
                 "rim and hub about the axle, kg m^2 (ASSUMED)")
         .number("motor_max_torque_nm", &rig::RigConfig::motor_max_torque_nm, Need::optional, gt(0),
                 "engine torque limit at the wheel, N m (ASSUMED)")
+        .choice("motor_reaction", &rig::RigConfig::motor_reaction, Need::optional, kMotorReactions,
+                "where the motor's reaction torque goes: arm (a hub motor on the arm, the default) or ground (the "
+                "engine on the chassis driving the wheel through a chain or CVT, as on the thesis's Baja; ASSUMED "
+                "which)")
         .number("chassis_stiffness_n_per_m", &rig::RigConfig::chassis_stiffness_n_per_m, Need::optional, ge(0),
                 "spring from the ground to a chassis mass that carries the pivot and moves along y, N/m; 0: rigid "
                 "ground (a rig mode for the thesis's 3-4 Hz peak at every speed; ASSUMED; docs/rig.md)")

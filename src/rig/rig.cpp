@@ -45,6 +45,8 @@ void validate(const RigConfig& c, k::Vec3 g) {
   require(std::isfinite(c.rpm), "rpm", "must be finite");
   require(std::isfinite(c.motor_max_torque_nm) && c.motor_max_torque_nm >= 0, "motor_max_torque_nm", "must be >= 0");
   require(std::isfinite(c.step_s) && c.step_s > 0, "step_s", "must be > 0");
+  require(c.motor_reaction == MotorReaction::arm || c.motor_reaction == MotorReaction::ground, "motor_reaction",
+          "must be arm or ground");
   require(std::isfinite(c.chassis_stiffness_n_per_m) && c.chassis_stiffness_n_per_m >= 0, "chassis_stiffness_n_per_m",
           "must be >= 0");
   require(std::isfinite(c.chassis_mass_kg) && c.chassis_mass_kg >= 0, "chassis_mass_kg", "must be >= 0");
@@ -89,6 +91,7 @@ struct Rig::Impl {
   double length_m = 0, angle0_rad = 0;
   double omega_set_radps = 0;
   bool chassis = false;   // cfg.chassis_stiffness_n_per_m > 0
+  bool ground_reaction = false;  // cfg.motor_reaction == ground
   int chassis_link = -1, arm_link = 0, hub_link = 1;  // Bullet link indices (the chassis first when present)
   double preload_n = 0;   // W, the spring's force at q = 0, along +y
 
@@ -120,6 +123,7 @@ struct Rig::Impl {
     angle0_rad = std::atan2(r0.y, r0.x);
     omega_set_radps = units::rpm_to_radps(cfg.rpm);
     chassis = cfg.chassis_stiffness_n_per_m > 0;
+    ground_reaction = cfg.motor_reaction == MotorReaction::ground;
     if (chassis) {
       chassis_link = 0, arm_link = 1, hub_link = 2;
       preload_n = -gravity.y * (cfg.chassis_mass_kg + cfg.arm_mass_kg + cfg.hub_mass_kg + cfg.chassis_carried_mass_kg);
@@ -243,6 +247,11 @@ struct Rig::Impl {
     body->addLinkForce(hub_link, bt(load_force_n));
     body->addLinkTorque(hub_link, btVector3(0, 0, load_torque_nm));
     body->addJointTorque(hub_link, motor_torque_nm);  // +T on the hub, -T on the arm
+    // The engine on the chassis: the same torque on the arm's hinge, +T on
+    // the arm (cancelling the hub joint's -T) and -T on its parent, the fixed
+    // base or the chassis link (which only translates: its prismatic joint
+    // passes it to the ground). The test RigMotorReaction.* checks the signs.
+    if (ground_reaction) body->addJointTorque(arm_link, motor_torque_nm);
     // The chassis spring and dashpot, from the state at n and held over the
     // step like the load.
     const double q_chassis_before = q_chassis();
@@ -253,6 +262,7 @@ struct Rig::Impl {
     const HubState before = hub;
     const k::Vec3 accel_velocity_before = accel_velocity_mps;
     const double q_hub_before = q_hub();
+    const double q_arm_before = q_arm();
     world.stepSimulation(dt, 0);  // maxSubSteps 0: exactly one step of dt
     if (held) pin();
     ++steps;
@@ -264,7 +274,12 @@ struct Rig::Impl {
 
     hub.acceleration_mps2 = (1.0 / dt) * (hub.velocity_mps - before.velocity_mps);
     accel_vertical_mps2 = (accel_velocity_mps.y - accel_velocity_before.y) / dt;
-    motor_work_j += motor_torque_nm * (q_hub() - q_hub_before);
+    // The reaction on the arm works on the hub's angle relative to it; on the
+    // ground it does no work, and the motor's work is on the absolute angle.
+    if (ground_reaction)
+      motor_work_j += motor_torque_nm * ((q_hub() - q_hub_before) + (q_arm() - q_arm_before));
+    else
+      motor_work_j += motor_torque_nm * (q_hub() - q_hub_before);
     load_work_j += k::dot(load_force_n, hub.centre_m - before.centre_m) +
                    load_torque_nm * (hub.angle_rad - before.angle_rad);
   }

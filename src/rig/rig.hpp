@@ -41,6 +41,13 @@
 
 namespace pfw::rig {
 
+// Where the motor's reaction torque goes (docs/rig.md, "Where the motor's
+// reaction goes"). arm: a hub motor on the arm, the reaction on the arm (the
+// rig of before). ground: the engine on the chassis driving the wheel through
+// a chain or CVT, as on the thesis's Baja: the reaction goes to the ground
+// (or to the chassis link, which only translates, and so to the ground).
+enum class MotorReaction { arm, ground };
+
 // Defaults: a plausible Baja SAE rear trailing arm; the brief gives no arm
 // dimensions, so every figure of the arm and the hub is ASSUMED, and a config
 // loader should set them (docs/rig.md lists each with its basis).
@@ -77,6 +84,10 @@ struct RigConfig {
   // crank) through the CVT and gearbox (~30:1 in low) gives ~550 N m at the
   // wheel; 500 N m.
   double motor_max_torque_nm = 500.0;
+  // A named ingredient, arm by default (the rig of before, bit for bit).
+  // ASSUMED which: the thesis's engine sits on the chassis (ground), but the
+  // rig of before put the reaction on the arm.
+  MotorReaction motor_reaction = MotorReaction::arm;
   // = the DEM step; the rig takes exactly one Bullet step per DEM step.
   // ASSUMED default 5 us (0.2 of the Rayleigh time of the 12.7 mm
   // polypropylene spheres, 27.6 us); the loader sets it from the DEM's.
@@ -122,10 +133,15 @@ struct HubState {
 // potential_j already holds chassis_spring_j (both are conservative: gravity
 // and the spring), which is also given on its own. With a rigid pivot the
 // chassis terms are 0 and this is the balance of before.
+// The motor's work is that of its torque and its reaction: with
+// MotorReaction::arm, +T on the hub and -T on the arm, T x (the hub's angle
+// relative to the arm); with MotorReaction::ground, +T on the hub and -T on
+// the ground (or the chassis, which does not rotate), where the reaction does
+// no work: T x (the hub's absolute angle increment).
 struct RigEnergy {
   double kinetic_j = 0;     // arm, hub (its spin included) and chassis
   double potential_j = 0;   // arm, hub and chassis in gravity, plus chassis_spring_j; zero at start
-  double motor_work_j = 0;  // sum of motor torque x hub angle relative to the arm, over the steps
+  double motor_work_j = 0;  // sum of motor torque x hub angle increment (relative to the arm, or absolute: above)
   double load_work_j = 0;   // sum of F . (hub displacement) + torque x (hub angle increment): the loads set by set_load
   double pin_work_j = 0;    // <= 0: the swing energy taken when set_held(true) caught a moving arm or chassis (0 in a drop)
   // The preloaded chassis spring's elastic energy relative to the start,

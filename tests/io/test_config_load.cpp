@@ -461,5 +461,22 @@ TEST(WheelConfig, CarcassShapeIngredientKeys) {
   }
 }
 
+// Where the motor's reaction goes: arm by default (the rig of before), ground
+// read when set, and anything else refused naming the key and the choices.
+TEST(WheelConfig, MotorReactionKey) {
+  const auto small = std::filesystem::path(PFW_SOURCE_DIR) / "configs/rdt/small.yaml";
+  EXPECT_EQ(load_wheel_config(small).rig.motor_reaction, rig::MotorReaction::arm);
+  EXPECT_EQ(load_wheel_config(small, {"rig.motor_reaction=ground"}).rig.motor_reaction, rig::MotorReaction::ground);
+  EXPECT_EQ(load_wheel_config(small, {"rig.motor_reaction=arm"}).rig.motor_reaction, rig::MotorReaction::arm);
+  try {
+    load_wheel_config(small, {"rig.motor_reaction=chassis"});
+    ADD_FAILURE() << "a motor reaction 'chassis' was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "rig.motor_reaction");
+    EXPECT_EQ(e.value(), "chassis");
+    EXPECT_NE(e.rule().find("must be one of arm, ground"), std::string::npos) << e.rule();
+  }
+}
+
 }  // namespace
 }  // namespace pfw::io

@@ -262,11 +262,12 @@ struct EnergyRun {
   double min_rpm = 1e9, max_rpm = -1e9;
 };
 
-EnergyRun energy_run(double step_s) {
+EnergyRun energy_run(double step_s, MotorReaction reaction = MotorReaction::arm) {
   constexpr double kMu = 0.3, kTreadRadius_m = 0.3048;
   RigConfig cfg;
   cfg.rpm = 131;
   cfg.step_s = step_s;
+  cfg.motor_reaction = reaction;
   Rig rig(cfg, kGravity);
   const Pad pad = pad_for(rig, 15.0, 0.2);
   const double m = rig.effective_vertical_mass_kg(), w = rig.effective_vertical_weight_n(), l = rig.arm_length_m();
@@ -291,10 +292,12 @@ EnergyRun energy_run(double step_s) {
       // The semi-implicit Euler step changes kinetic energy by Q (v_n + v_n+1) dt / 2
       // while the ledger counts Q v_n+1 dt: a defect -Q^2 dt^2 / (2 m) per step.
       // Q: the generalised force of the swing referred to the hub (pad, friction
-      // and gravity moments, and the motor's reaction on the arm, over L); the
-      // spin's own defect from its change of rate dw. Nothing when pinned.
+      // and gravity moments, and the motor's reaction on the arm, over L, where
+      // the arm takes it); the spin's own defect from its change of rate dw.
+      // Nothing when pinned.
       if (!rig.held()) {
-        const double q_n = (fy - w) * std::cos(phi) - fx * std::sin(phi) - rig.motor_torque_nm() / l;
+        const double reaction_n = reaction == MotorReaction::arm ? rig.motor_torque_nm() / l : 0.0;
+        const double q_n = (fy - w) * std::cos(phi) - fx * std::sin(phi) - reaction_n;
         out.defect_j += q_n * q_n * step_s * step_s / (2 * m);
       }
       const double dw = rig.hub().angular_velocity_radps - h.angular_velocity_radps;
@@ -754,11 +757,12 @@ struct ChassisEnergyRun {
   double exchanged_j = 0;                     // |motor| + |load| + |damper| works: the energy handled
   double damper_j = 0, spring_j = 0, max_chassis_m = 0;
 };
-ChassisEnergyRun chassis_energy_run(double step_s) {
+ChassisEnergyRun chassis_energy_run(double step_s, MotorReaction reaction = MotorReaction::arm) {
   constexpr double kMu = 0.3, kTreadRadius_m = 0.3048;
   RigConfig cfg = chassis_config(0.2);
   cfg.rpm = 131;
   cfg.step_s = step_s;
+  cfg.motor_reaction = reaction;
   Rig rig(cfg, kGravity);
   const Pad pad = pad_for(rig, 15.0, 0.2);
   const RigEnergy e0 = rig.energy();
@@ -852,6 +856,177 @@ TEST(RigChassis, CheckpointStepsOnBitForBit) {
   state::Reader r_compliant(w.bytes(), "compliant");
   rigid.load_state(r_compliant);
   EXPECT_FALSE(r_compliant.at_end());  // the chassis fields left over: a nested archive's next field fails
+}
+
+// ---- Where the motor's reaction goes ---------------------------------------------
+
+// The arm free, gravity off, no load but a one-step kick: a load torque on the
+// hub over the first step that slows it by kKick_radps below the set speed
+// (the motor applies 0 over that step: it acts on the rate at the step's
+// start, which is the set one). From then on the servo is saturated at
+// +motor_max_torque_nm for kKick_radps I_hub / T (2400 steps at 5 us); the
+// run takes kSaturated of them. The rig's mass matrix in (arm angle, hub
+// angle relative to the arm) is constant (the hub's centre of mass is on its
+// bearing), [[I_p + I_hub, I_hub], [I_hub, I_hub]], so the joint torques give
+// constant accelerations:
+//   arm:    (0 on the arm's hinge, T on the hub's)  I_p phi'' = -T, I_hub w_hub' = T
+//   ground: (T on the arm's hinge, T on the hub's)  I_p phi'' = 0,  I_hub w_hub' = T
+// (w_hub the hub's lab rate; I_p = effective_vertical_mass_kg() L^2 the arm
+// and hub about the pivot). Bullet's sign for a joint torque (+Q on the
+// child, -Q on the parent) is what this measures: the opposite sign on the
+// arm's hinge would swing the arm at -2 T / I_p under ground.
+struct ReactionRun {
+  double arm_rate_radps = 0, arm_rate_expected_radps = 0;      // after the saturated steps
+  double arm_turn_rad = 0, arm_turn_expected_rad = 0;          // arm angle change from the start
+  double hub_rate_radps = 0, hub_rate_expected_radps = 0;      // lab rate
+  double max_abs_arm_rate_radps = 0, max_abs_chassis_m = 0;    // over the whole run
+  double momentum_change = 0;  // (I_p w_arm + I_hub w_hub) after the kick to the end, / (T t): 1 under ground, 0 under arm
+  bool saturated = true;       // the motor at +motor_max_torque_nm at every step after the kick
+};
+constexpr double kKick_radps = 50;
+constexpr int kSaturated = 2000;
+
+ReactionRun reaction_run(MotorReaction reaction, bool with_chassis) {
+  RigConfig cfg = with_chassis ? chassis_config(0.2) : RigConfig{};
+  cfg.rpm = 131;
+  cfg.motor_reaction = reaction;
+  Rig rig(cfg, k::Vec3{0, 0, 0});
+  rig.set_held(false);
+  const double dt = cfg.step_s, ih = cfg.hub_inertia_kgm2, t_max = cfg.motor_max_torque_nm;
+  const double l = rig.arm_length_m(), ip = rig.effective_vertical_mass_kg() * l * l;
+  const double w_set = units::rpm_to_radps(cfg.rpm), phi0 = rig.arm_angle_rad();
+  // The arm's rate over the last step from its angle: semi-implicit Euler
+  // moves the angle by the new rate x dt (the angles' rounding, ~6e-17 rad,
+  // is 1e-11 rad/s of it).
+  double phi_prev = phi0;
+  const auto step = [&] {
+    phi_prev = rig.arm_angle_rad();
+    rig.step();
+  };
+  const auto arm_rate = [&] { return (rig.arm_angle_rad() - phi_prev) / dt; };
+  ReactionRun out;
+  rig.set_load({0, 0, 0}, -ih * kKick_radps / dt);
+  step();
+  rig.set_load({0, 0, 0}, 0);
+  const double momentum0 = ip * arm_rate() + ih * rig.hub().angular_velocity_radps;
+  const double w_hub0 = rig.hub().angular_velocity_radps, phi1 = rig.arm_angle_rad();
+  out.max_abs_arm_rate_radps = std::fabs(arm_rate());
+  for (int i = 0; i < kSaturated; ++i) {
+    step();
+    out.saturated = out.saturated && rig.motor_torque_nm() == t_max;
+    out.max_abs_arm_rate_radps = std::max(out.max_abs_arm_rate_radps, std::fabs(arm_rate()));
+    out.max_abs_chassis_m = std::max(out.max_abs_chassis_m, std::fabs(rig.chassis_displacement_m()));
+  }
+  const double t = kSaturated * dt;
+  const double alpha = reaction == MotorReaction::arm ? -t_max / ip : 0.0;
+  out.arm_rate_radps = arm_rate();
+  out.arm_rate_expected_radps = alpha * t;
+  // Semi-implicit Euler: the rate first, then the angle with the new rate:
+  // sum over k = 1..n of alpha k dt^2 = alpha dt^2 n (n + 1) / 2.
+  out.arm_turn_rad = rig.arm_angle_rad() - phi0;
+  out.arm_turn_expected_rad = (phi1 - phi0) + alpha * dt * dt * kSaturated * (kSaturated + 1) / 2.0;
+  out.hub_rate_radps = rig.hub().angular_velocity_radps;
+  out.hub_rate_expected_radps = w_hub0 + t_max * t / ih;
+  out.momentum_change = (ip * out.arm_rate_radps + ih * out.hub_rate_radps - momentum0) / (t_max * t);
+  std::printf("[ rig ] motor reaction %s%s: saturated %d steps at %.0f N m (kick to %.3f rad/s below %.4f); arm rate "
+              "%.9e rad/s (fixed-pivot expectation %.9e, off by %.1e), turn %.9e rad (expected %.9e, off by %.1e); hub %.9f rad/s "
+              "(off by %.1e); momentum change / T t %.12f; largest |arm rate| %.1e rad/s; chassis peak %.2e m\n",
+              reaction == MotorReaction::arm ? "arm" : "ground", with_chassis ? " (chassis)" : "", kSaturated, t_max,
+              w_set - w_hub0, w_set, out.arm_rate_radps, out.arm_rate_expected_radps,
+              out.arm_rate_radps - out.arm_rate_expected_radps, out.arm_turn_rad, out.arm_turn_expected_rad,
+              out.arm_turn_rad - out.arm_turn_expected_rad, out.hub_rate_radps,
+              out.hub_rate_radps - out.hub_rate_expected_radps, out.momentum_change, out.max_abs_arm_rate_radps,
+              out.max_abs_chassis_m);
+  return out;
+}
+
+// Tolerances: the accelerations are constant (the mass matrix is), so
+// semi-implicit Euler has no truncation error here and what is left is
+// rounding: ~1e-16 relative per step, accumulated over 2000 steps, so 1e-9
+// relative to the arm-reaction values (2.3 rad/s, 1.2e-2 rad) is rounding
+// with three orders to spare; under ground the arm's rate and turn must
+// vanish to the same 1e-9 of those values (the sign error above would give
+// twice them).
+TEST(RigMotorReaction, ArmSwingsBackOnlyWhenItTakesTheReaction) {
+  const ReactionRun a = reaction_run(MotorReaction::arm, false), g = reaction_run(MotorReaction::ground, false);
+  for (const ReactionRun* r : {&a, &g}) {
+    EXPECT_TRUE(r->saturated);
+    EXPECT_NEAR(r->hub_rate_radps, r->hub_rate_expected_radps, 1e-9 * r->hub_rate_expected_radps);
+  }
+  const double rate_scale = std::fabs(a.arm_rate_expected_radps), turn_scale = std::fabs(a.arm_turn_expected_rad);
+  EXPECT_GT(rate_scale, 1.0);  // the arm's swing back is large: 2.3 rad/s
+  EXPECT_NEAR(a.arm_rate_radps, a.arm_rate_expected_radps, 1e-9 * rate_scale);
+  EXPECT_NEAR(a.arm_turn_rad, a.arm_turn_expected_rad, 1e-9 * turn_scale);
+  EXPECT_NEAR(a.momentum_change, 0.0, 1e-9);  // the motor is internal: angular momentum about the pivot kept
+  EXPECT_LT(g.max_abs_arm_rate_radps, 1e-9 * rate_scale);
+  EXPECT_LT(std::fabs(g.arm_turn_rad), 1e-9 * turn_scale);
+  EXPECT_NEAR(g.momentum_change, 1.0, 1e-9);  // the ground's reaction is external: T t of momentum taken in
+}
+
+// With the chassis compliance the hinge's reaction goes to the chassis link,
+// which only translates: under ground nothing but the hub moves (the arm
+// still, the chassis at its start: gravity off, so no preload), while under
+// arm the swinging arm shakes the chassis. Tolerances as above (rounding);
+// the chassis's motion under ground bounded by 1e-9 of its motion under arm.
+TEST(RigMotorReaction, WithTheChassisTheGroundTakesTheReaction) {
+  const ReactionRun a = reaction_run(MotorReaction::arm, true), g = reaction_run(MotorReaction::ground, true);
+  for (const ReactionRun* r : {&a, &g}) {
+    EXPECT_TRUE(r->saturated);
+    EXPECT_NEAR(r->hub_rate_radps, r->hub_rate_expected_radps, 1e-9 * r->hub_rate_expected_radps);
+  }
+  EXPECT_GT(std::fabs(a.arm_rate_radps), 1.0);
+  EXPECT_GT(a.max_abs_chassis_m, 1e-6);
+  EXPECT_LT(g.max_abs_arm_rate_radps, 1e-9 * std::fabs(a.arm_rate_radps));
+  EXPECT_LT(g.max_abs_chassis_m, 1e-9 * a.max_abs_chassis_m);
+  EXPECT_NEAR(g.momentum_change, 1.0, 1e-9);
+}
+
+// The energy test's drop (131 rpm, the 15 Hz zeta 0.2 pad, tread friction the
+// motor works against) with the reaction on the ground: the motor's work is
+// then its torque on the hub's absolute angle, and the balance closes as
+// under arm, with the same tolerances: within 1e-3 of the drop's energy,
+// equal to semi-implicit Euler's defect within 2 % (that defect now without
+// the motor's reaction in the swing's force), halving with the step (+-10 %).
+TEST(RigMotorReaction, EnergyBalanceClosesWithTheReactionOnTheGround) {
+  const EnergyRun a = energy_run(5e-6, MotorReaction::ground), b = energy_run(2.5e-6, MotorReaction::ground);
+  for (const EnergyRun* r : {&a, &b})
+    std::printf("[ rig ] energy, reaction on the ground: motor work %.4f J, dissipated %.4f J, load work %.6f J "
+                "(pad's own %.6f J), residual %.3e J (max %.3e J), Euler defect %.3e J, rpm %.4f..%.4f\n",
+                r->motor_work_j, r->dissipated_j, r->load_work_j, r->load_expected_j, r->residual_j,
+                r->max_residual_j, r->defect_j, r->min_rpm, r->max_rpm);
+  std::printf("[ rig ] reaction on the ground, 5 us / 2.5 us: residual %.3f, max %.3f\n", a.residual_j / b.residual_j,
+              a.max_residual_j / b.max_residual_j);
+  EXPECT_LT(a.max_residual_j, 1e-3 * a.drop_j);
+  EXPECT_NEAR(-a.residual_j / a.defect_j, 1.0, 0.02);
+  EXPECT_NEAR(a.residual_j / b.residual_j, 2.0, 0.2);
+  const double exchanged_j = a.dissipated_j + a.motor_work_j;
+  EXPECT_LT(std::fabs(a.load_work_j - a.load_expected_j), 1e-3 * exchanged_j);
+
+  // With the chassis compliance (as RigChassis.EnergyBalanceClosesWithTheChassis):
+  // within 1e-3 of the energy handled, first order.
+  const ChassisEnergyRun ca = chassis_energy_run(5e-6, MotorReaction::ground),
+                         cb = chassis_energy_run(2.5e-6, MotorReaction::ground);
+  std::printf("[ rig ] chassis energy, reaction on the ground: residual %.3e J (max %.3e J) of %.3f J handled, "
+              "5 us / 2.5 us %.3f (max %.3f); chassis peak %.3f mm\n", ca.residual_j, ca.max_residual_j,
+              ca.exchanged_j, ca.residual_j / cb.residual_j, ca.max_residual_j / cb.max_residual_j,
+              1e3 * ca.max_chassis_m);
+  EXPECT_LT(ca.max_residual_j, 1e-3 * ca.exchanged_j);
+  EXPECT_NEAR(ca.residual_j / cb.residual_j, 2.0, 0.2);
+  EXPECT_NEAR(ca.max_residual_j / cb.max_residual_j, 2.0, 0.2);
+}
+
+// The default is the rig of before (RigChassis.RigidByDefaultIsTheRigOfBefore
+// holds its fingerprints); a value outside the enum is refused, naming the field.
+TEST(RigMotorReaction, ArmByDefaultAndAnUnknownValueRefused) {
+  EXPECT_EQ(RigConfig{}.motor_reaction, MotorReaction::arm);
+  RigConfig c;
+  c.motor_reaction = static_cast<MotorReaction>(7);
+  try {
+    Rig r(c, kGravity);
+    ADD_FAILURE() << "accepted a bad motor_reaction";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("motor_reaction"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -8,7 +8,10 @@ physics that does not follow the step gives the same identified model at
 both steps within the drop-to-drop spread: for ring_geometry, Welch's t of
 the two means of zeta, fd and k must stay below the 95 % two-sided critical
 value (the test fails when a mean moves by more than the spread allows).
-The step-limited law is run beside it as the contrast and only reported.
+The step-limited law is run beside it as the contrast and only reported;
+since the link guard (docs/reliability.md: a carcass link stretched past
+5 % stops the run, exit 3) its soft links stop the run where they would
+have let the net stretch, and that is reported as the contrast's outcome.
 About 12 minutes on 2 cores.
 
 Usage: link_law_two_steps.py PFWHEEL [WORKDIR]
@@ -30,6 +33,10 @@ def ensemble(pfwheel, out, law, fraction):
     r = subprocess.run([pfwheel, "run", SMALL, "--out", out, "--quiet", "--threads", "2",
                         "--set", f"carcass.link_law={law}", "--set", f"time.rayleigh_fraction={fraction}",
                         "--set", "wheel_test.ensemble_drops=5"], capture_output=True, text=True)
+    if r.returncode == 3 and law == "step_limited":
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        print(f"{law} at {fraction}: stopped by a guard (exit 3): {lines[-1] if lines else ''}")
+        return None
     if r.returncode != 0:
         sys.exit(f"{law} at {fraction}: exit {r.returncode}: {r.stderr}")
     e = json.load(open(os.path.join(out, "ensemble.json")))
@@ -42,6 +49,8 @@ def main():
     failed = []
     for law in ("ring_geometry", "step_limited"):
         runs = {f: ensemble(pfwheel, os.path.join(work, f"{law}_{f}"), law, f) for f in ("0.075", "0.0375")}
+        if None in runs.values():
+            continue  # the contrast stopped by a guard: reported above
         for p in PARAMS:
             a, b = runs["0.075"][p], runs["0.0375"][p]
             t, pval = stats.ttest_ind(a, b, equal_var=False)
