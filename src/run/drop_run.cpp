@@ -65,6 +65,7 @@ nlohmann::json energy_balance(const wheel::SystemEnergy& e0, const wheel::System
           {"elastic_j", e.elastic_j},
           {"dissipated_spheres_j", e.dissipated_spheres_j - e0.dissipated_spheres_j},
           {"dissipated_carcass_j", e.dissipated_carcass_j - e0.dissipated_carcass_j},
+          {"dissipated_rig_j", e.dissipated_rig_j - e0.dissipated_rig_j},  // the chassis dashpot's; 0 without
           {"stiffness_work_j", stiffness_j}};
 }
 
