@@ -34,7 +34,7 @@ def ensemble(pfwheel, out, law, fraction):
                         "--set", f"carcass.link_law={law}", "--set", f"time.rayleigh_fraction={fraction}",
                         "--set", "wheel_test.ensemble_drops=5"], capture_output=True, text=True)
     if r.returncode == 3 and law == "step_limited":
-        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        lines = [l for l in (r.stdout + "\n" + r.stderr).splitlines() if l.strip()]
         print(f"{law} at {fraction}: stopped by a guard (exit 3): {lines[-1] if lines else ''}")
         return None
     if r.returncode != 0:
