@@ -511,15 +511,18 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     // deformable mesh knows its velocity only on its surface (barycentric),
     // and a rigid wall's field, taken there too, gives the same number.
     const k::Vec3 on_wall = p - (r - hit.geom.overlap_m) * hit.geom.normal;
-    const k::Vec3 v_wall = wall.velocity_at(on_wall, hit.element);
-    const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
     std::array<double, 3> wgt{};
-    double m_eff = m;  // against an infinitely heavy wall
     if (wall.deformable) {
       const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
       wgt = barycentric_weights(on_wall, wall.vertices_m[static_cast<std::size_t>(tri[0])],
                                 wall.vertices_m[static_cast<std::size_t>(tri[1])],
                                 wall.vertices_m[static_cast<std::size_t>(tri[2])]);
+    }
+    const k::Vec3 v_wall = wall.deformable ? wall.velocity_at_weights(hit.element, wgt) : wall.velocity_at(on_wall, hit.element);
+    const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
+    double m_eff = m;  // against an infinitely heavy wall
+    if (wall.deformable) {
+      const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
       if (!wall.vertex_inverse_mass_per_kg.empty()) {
         double inv_point = 0.0;  // 1 / (the mesh point's apparent mass)
         for (int c = 0; c < 3; ++c)

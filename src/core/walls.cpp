@@ -1,6 +1,7 @@
 #include "core/walls.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -24,9 +25,15 @@ void Wall::place(double t_s) {
 k::Vec3 Wall::velocity_at(k::Vec3 p, int element) const {
   if (!deformable) return motion.velocity_at(p);
   const auto& tri = triangles[static_cast<std::size_t>(element)];
+  return velocity_at_weights(element, barycentric_weights(p, vertices_m[static_cast<std::size_t>(tri[0])],
+                                                          vertices_m[static_cast<std::size_t>(tri[1])],
+                                                          vertices_m[static_cast<std::size_t>(tri[2])]));
+}
+
+k::Vec3 Wall::velocity_at_weights(int element, const std::array<double, 3>& wgt) const {
+  const auto& tri = triangles[static_cast<std::size_t>(element)];
   const auto a = static_cast<std::size_t>(tri[0]), b = static_cast<std::size_t>(tri[1]),
              c = static_cast<std::size_t>(tri[2]);
-  const std::array<double, 3> wgt = barycentric_weights(p, vertices_m[a], vertices_m[b], vertices_m[c]);
   return wgt[0] * vertex_velocities_mps[a] + wgt[1] * vertex_velocities_mps[b] + wgt[2] * vertex_velocities_mps[c];
 }
 
@@ -133,6 +140,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
   std::vector<std::vector<std::uint32_t>> cell_tris(ncell);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> tri_ids;  // (wall, tri)
+  std::vector<std::array<double, 6>> tri_box;  // per id: the triangle's bounding box, x0 x1 y0 y1 z0 z1
   for (std::size_t wi = 0; wi < walls.size(); ++wi) {
     const Wall& w = walls[wi];
     if (w.kind != WallKind::mesh) continue;
@@ -140,50 +148,78 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
       const auto& tri = w.triangles[t];
       k::Vec3 a = w.vertices_m[static_cast<std::size_t>(tri[0])], b = w.vertices_m[static_cast<std::size_t>(tri[1])],
               cc = w.vertices_m[static_cast<std::size_t>(tri[2])];
-      const double x0 = std::min({a.x, b.x, cc.x}) - reach, x1 = std::max({a.x, b.x, cc.x}) + reach;
-      const double y0 = std::min({a.y, b.y, cc.y}) - reach, y1 = std::max({a.y, b.y, cc.y}) + reach;
-      const double z0 = std::min({a.z, b.z, cc.z}) - reach, z1 = std::max({a.z, b.z, cc.z}) + reach;
+      const std::array<double, 6> box{std::min({a.x, b.x, cc.x}), std::max({a.x, b.x, cc.x}),
+                                      std::min({a.y, b.y, cc.y}), std::max({a.y, b.y, cc.y}),
+                                      std::min({a.z, b.z, cc.z}), std::max({a.z, b.z, cc.z})};
+      const double x0 = box[0] - reach, x1 = box[1] + reach;
+      const double y0 = box[2] - reach, y1 = box[3] + reach;
+      const double z0 = box[4] - reach, z1 = box[5] + reach;
       if (x1 < lo.x || x0 > hi.x || y1 < lo.y || y0 > hi.y || z1 < lo.z || z0 > hi.z) continue;
       const auto id = static_cast<std::uint32_t>(tri_ids.size());
       tri_ids.emplace_back(static_cast<std::uint32_t>(wi), static_cast<std::uint32_t>(t));
+      tri_box.push_back(box);
       for (long ix = cell_of(x0, lo.x, nx); ix <= cell_of(x1, lo.x, nx); ++ix)
         for (long iy = cell_of(y0, lo.y, ny); iy <= cell_of(y1, lo.y, ny); ++iy)
           for (long iz = cell_of(z0, lo.z, nz); iz <= cell_of(z1, lo.z, nz); ++iz)
             cell_tris[cell_index(ix, iy, iz)].push_back(id);
     }
   }
-  std::vector<std::uint32_t> ids;  // a wide particle's triangles, from several cells
-  for (std::size_t i = 0; i < n; ++i) {
-    const k::Vec3 p{x[i], y[i], z[i]};
-    const double r = radius[i] + 2.0 * half_skin_m[i];
-    const double extra = r - reach;  // > 0: a wide particle
-    const std::vector<std::uint32_t>* list =
-        &cell_tris[cell_index(cell_of(x[i], lo.x, nx), cell_of(y[i], lo.y, ny), cell_of(z[i], lo.z, nz))];
-    if (extra > 0.0) {
-      ids.clear();
-      for (long ix = cell_of(p.x - extra, lo.x, nx); ix <= cell_of(p.x + extra, lo.x, nx); ++ix)
-        for (long iy = cell_of(p.y - extra, lo.y, ny); iy <= cell_of(p.y + extra, lo.y, ny); ++iy)
-          for (long iz = cell_of(p.z - extra, lo.z, nz); iz <= cell_of(p.z + extra, lo.z, nz); ++iz) {
-            const std::vector<std::uint32_t>& l = cell_tris[cell_index(ix, iy, iz)];
-            ids.insert(ids.end(), l.begin(), l.end());
-          }
-      std::sort(ids.begin(), ids.end());
-      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-      list = &ids;
-    }
-    for (std::uint32_t id : *list) {
-      const Wall& w = walls[tri_ids[id].first];
-      const auto& tri = w.triangles[tri_ids[id].second];
-      const k::TriangleGeom tg = k::sphere_triangle(p, r, w.vertices_m[static_cast<std::size_t>(tri[0])],
-                                                    w.vertices_m[static_cast<std::size_t>(tri[1])],
-                                                    w.vertices_m[static_cast<std::size_t>(tri[2])]);
-      if (tg.geom.overlap_m > 0.0) {
-        out.wall_and_tri_wall.push_back(tri_ids[id].first);
-        out.wall_and_tri_tri.push_back(tri_ids[id].second);
+  // Each particle's candidates, in blocks of particles run in parallel and
+  // joined in block order: the list is the serial loop's, at any thread count.
+  constexpr std::size_t kBlock = 256;
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::uint32_t>> block_ids(nb);  // per block: its particles' candidates (ids into tri_ids)
+  std::vector<std::uint32_t> count(n, 0);
+#pragma omp parallel for schedule(dynamic, 1) if (n >= 4096)
+  for (std::size_t b = 0; b < nb; ++b) {
+    std::vector<std::uint32_t> ids;  // a wide particle's triangles, from several cells
+    std::vector<std::uint32_t>& found = block_ids[b];
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      const k::Vec3 p{x[i], y[i], z[i]};
+      const double r = radius[i] + 2.0 * half_skin_m[i];
+      const double extra = r - reach;  // > 0: a wide particle
+      const double rb = r * (1.0 + 1e-9);
+      const std::vector<std::uint32_t>* list =
+          &cell_tris[cell_index(cell_of(x[i], lo.x, nx), cell_of(y[i], lo.y, ny), cell_of(z[i], lo.z, nz))];
+      if (extra > 0.0) {
+        ids.clear();
+        for (long ix = cell_of(p.x - extra, lo.x, nx); ix <= cell_of(p.x + extra, lo.x, nx); ++ix)
+          for (long iy = cell_of(p.y - extra, lo.y, ny); iy <= cell_of(p.y + extra, lo.y, ny); ++iy)
+            for (long iz = cell_of(p.z - extra, lo.z, nz); iz <= cell_of(p.z + extra, lo.z, nz); ++iz) {
+              const std::vector<std::uint32_t>& l = cell_tris[cell_index(ix, iy, iz)];
+              ids.insert(ids.end(), l.begin(), l.end());
+            }
+        std::sort(ids.begin(), ids.end());
+        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+        list = &ids;
       }
+      const std::size_t before = found.size();
+      for (std::uint32_t id : *list) {
+        // A triangle whose box is farther than r from p is too (most of a
+        // cell's list): six comparisons instead of the closest-point search.
+        // (rb: r and a margin far above the round-off of either test.)
+        const std::array<double, 6>& bx = tri_box[id];
+        if (p.x < bx[0] - rb || p.x > bx[1] + rb || p.y < bx[2] - rb || p.y > bx[3] + rb || p.z < bx[4] - rb ||
+            p.z > bx[5] + rb)
+          continue;
+        const Wall& w = walls[tri_ids[id].first];
+        const auto& tri = w.triangles[tri_ids[id].second];
+        const k::TriangleGeom tg = k::sphere_triangle(p, r, w.vertices_m[static_cast<std::size_t>(tri[0])],
+                                                      w.vertices_m[static_cast<std::size_t>(tri[1])],
+                                                      w.vertices_m[static_cast<std::size_t>(tri[2])]);
+        if (tg.geom.overlap_m > 0.0) found.push_back(id);
+      }
+      count[i] = static_cast<std::uint32_t>(found.size() - before);
     }
-    out.start[i + 1] = static_cast<std::uint32_t>(out.wall_and_tri_wall.size());
   }
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + count[i];
+  out.wall_and_tri_wall.reserve(out.start[n]);
+  out.wall_and_tri_tri.reserve(out.start[n]);
+  for (const std::vector<std::uint32_t>& found : block_ids)
+    for (std::uint32_t id : found) {
+      out.wall_and_tri_wall.push_back(tri_ids[id].first);
+      out.wall_and_tri_tri.push_back(tri_ids[id].second);
+    }
 }
 
 int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& cand, std::size_t i,

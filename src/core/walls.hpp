@@ -51,6 +51,9 @@ struct Wall {
   // Velocity of the wall's material point at p on element `element` (a
   // deformable mesh interpolates its vertices' velocities).
   k::Vec3 velocity_at(k::Vec3 p, int element) const;
+  // A deformable mesh's: the velocity at the point of `element` with these
+  // barycentric weights (barycentric_weights), for a caller that has them.
+  k::Vec3 velocity_at_weights(int element, const std::array<double, 3>& wgt) const;
   // A cylinder's contact with sphere (p, r): inside or outside it.
   k::ContactGeom cylinder_contact(k::Vec3 p, double r) const {
     return outward ? k::sphere_cylinder_outside(p, r, point_m, direction, radius_m, half_length_m)
