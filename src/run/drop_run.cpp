@@ -247,6 +247,7 @@ nlohmann::json carcass_json(const wheel::Carcass& c, const wheel::CarcassConfig&
   if (c.net().compliant())
     j.update({{"ring_stiffness_n_per_m", c.ring_stiffness_n_per_m()},
               {"link_solve_max_sweeps", c.net().max_sweeps()},
+              {"link_solve_mean_sweeps", c.net().mean_sweeps()},
               {"link_solve_max_residual", c.net().max_residual()},
               {"max_link_strain", c.net().max_link_strain()}});
   return j;

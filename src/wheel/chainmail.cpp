@@ -18,6 +18,7 @@ std::uint32_t ChainmailNet::add_node(k::Vec3 x_m, double mass_kg, bool fixed) {
   mass_.push_back(mass_kg);
   fixed_.push_back(fixed ? 1 : 0);
   forces_ready_ = false;
+  coeffs_dt_s_ = -1.0;
   return static_cast<std::uint32_t>(x_.size() - 1);
 }
 
@@ -27,6 +28,7 @@ void ChainmailNet::add_link(std::uint32_t a, std::uint32_t b, double rest_length
   links_.push_back({a, b, rest_length_m});
   tension_.push_back(0.0);
   forces_ready_ = false;
+  coeffs_dt_s_ = -1.0;
 }
 
 void ChainmailNet::set_link_law(double stiffness_n_per_m, double damping_ns_per_m) {
@@ -48,6 +50,7 @@ void ChainmailNet::set_compliant_links(std::vector<double> stiffness_n_per_m, st
   max_sweeps_ = max_sweeps;
   tolerance_ = tolerance;
   forces_ready_ = false;
+  coeffs_dt_s_ = -1.0;
 }
 
 // The links' implicit solve of the step: the free nodes have drifted to
@@ -58,27 +61,85 @@ void ChainmailNet::set_compliant_links(std::vector<double> stiffness_n_per_m, st
 // all nodes over the step, F . (x_end - x_start) with F the solved tensions
 // (first order, as the rig's load work), less the change of their elastic
 // energy, is what the solve dissipated.
+// The order of the sweeps: the links coloured greedily so that no two of a
+// colour share a node, colour by colour, each in link order. Consecutive
+// updates are then independent and the processor overlaps them; in link
+// order each waited for the last (they share a node), and a sweep took the
+// latency of the whole chain. A Gauss-Seidel sweep in any fixed order
+// converges to the same solution.
+std::vector<std::uint32_t> ChainmailNet::sweep_order() const {
+  const std::size_t nl = links_.size();
+  std::vector<std::vector<std::uint32_t>> colours;  // links of each colour, in link order
+  std::vector<std::uint64_t> node_colours(x_.size(), 0);  // bit c: the node has a link of colour c
+  std::vector<std::uint32_t> overflow;              // past 64 colours (not for a mesh): last, in order
+  for (std::size_t l = 0; l < nl; ++l) {
+    const std::uint64_t used = node_colours[links_[l].a] | node_colours[links_[l].b];
+    int c = 0;
+    while (c < 64 && (used >> c & 1u)) ++c;
+    if (c == 64) { overflow.push_back(static_cast<std::uint32_t>(l)); continue; }
+    if (static_cast<std::size_t>(c) == colours.size()) colours.emplace_back();
+    colours[static_cast<std::size_t>(c)].push_back(static_cast<std::uint32_t>(l));
+    node_colours[links_[l].a] |= std::uint64_t{1} << c;
+    node_colours[links_[l].b] |= std::uint64_t{1} << c;
+  }
+  std::vector<std::uint32_t> order;
+  order.reserve(nl);
+  for (const auto& c : colours) order.insert(order.end(), c.begin(), c.end());
+  order.insert(order.end(), overflow.begin(), overflow.end());
+  return order;
+}
+
 void ChainmailNet::solve_compliant_links(double dt_s) {
   const std::size_t nl = links_.size();
-  std::vector<k::Vec3> predicted(x_);
-  std::fill(lambda_.begin(), lambda_.end(), 0.0);
-  last_sweeps_ = 0;
-  last_residual_ = 0.0;
-  for (int sweep = 0; sweep < max_sweeps_; ++sweep) {
-    double largest = 0.0, change = 0.0;
-    for (std::size_t l = 0; l < nl; ++l) {
+  if (coeffs_dt_s_ != dt_s) {  // once per step length and set of fixed nodes, not once per sweep
+    const std::vector<std::uint32_t> order = sweep_order();
+    solve_links_.resize(nl);
+    for (std::size_t s = 0; s < nl; ++s) {
+      const std::uint32_t l = order[s];
       const ChainmailLink& L = links_[l];
       const double wa = fixed_[L.a] ? 0.0 : 1.0 / mass_[L.a], wb = fixed_[L.b] ? 0.0 : 1.0 / mass_[L.b];
-      const k::LinkCorrection c = k::compliant_link_step(x_[L.a], x_[L.b], x_start_[L.a], x_start_[L.b], wa, wb,
-                                                         L.rest_length_m, link_k_[l], link_c_[l], dt_s, lambda_[l]);
+      solve_links_[s] = SolveLink{L.a, L.b, l, k::compliant_link_coeffs(wa, wb, L.rest_length_m, link_k_[l], link_c_[l], dt_s)};
+    }
+    coeffs_dt_s_ = dt_s;
+  }
+  predicted_ = x_;
+  last_sweeps_ = 0;
+  last_residual_ = 0.0;
+  k::Vec3* __restrict x = x_.data();
+  const k::Vec3* __restrict x0 = x_start_.data();
+  double* __restrict lambda = lambda_.data();
+  // Warm start: the sweeps begin from the last step's multipliers, applied
+  // along the links' directions now, instead of from zero. The equations
+  // solved are the same and so is their solution; the sweeps only start
+  // nearer to it (the net's tensions change little in a step), so the
+  // tolerance is met in fewer sweeps, and nearer the solution
+  // (LinkLaw.WarmStarted*). A link released since (slack now) is let go by
+  // its first update.
+  if (!warm_start_) std::fill(lambda_.begin(), lambda_.end(), 0.0);
+  for (std::size_t s = 0; s < nl && warm_start_; ++s) {
+    const SolveLink& L = solve_links_[s];
+    if (lambda[L.link] == 0.0) continue;
+    const k::Vec3 d = x[L.b] - x[L.a];
+    const double len = k::norm(d);
+    if (len == 0.0) { lambda[L.link] = 0.0; continue; }
+    const k::Vec3 n = (1.0 / len) * d;
+    x[L.a] -= (L.coeffs.wa * lambda[L.link]) * n;
+    x[L.b] += (L.coeffs.wb * lambda[L.link]) * n;
+  }
+  for (int sweep = 0; sweep < max_sweeps_; ++sweep) {
+    double largest = 0.0, change = 0.0;
+    for (std::size_t s = 0; s < nl; ++s) {
+      const SolveLink& L = solve_links_[s];
+      const k::LinkCorrection c = k::compliant_link_update(x[L.a], x[L.b], x0[L.a], x0[L.b], L.coeffs, lambda[L.link]);
       if (c.dlambda == 0.0) continue;
-      lambda_[l] += c.dlambda;
-      x_[L.a] -= (wa * c.dlambda) * c.n;
-      x_[L.b] += (wb * c.dlambda) * c.n;
-      largest = std::max(largest, -lambda_[l]);
+      lambda[L.link] += c.dlambda;
+      x[L.a] -= (L.coeffs.wa * c.dlambda) * c.n;
+      x[L.b] += (L.coeffs.wb * c.dlambda) * c.n;
+      largest = std::max(largest, -lambda[L.link]);
       change = std::max(change, std::fabs(c.dlambda));
     }
     last_sweeps_ = sweep + 1;
+    ++total_sweeps_;
     last_residual_ = largest > 0.0 ? change / largest : 0.0;
     if (change <= tolerance_ * largest) break;
   }
@@ -98,10 +159,11 @@ void ChainmailNet::solve_compliant_links(double dt_s) {
     work_j += t * (k::dot(u, x_[L.a] - x_start_[L.a]) - k::dot(u, x_[L.b] - x_start_[L.b]));
   }
   dissipated_j_ += -work_j - (elastic_j_ - elastic_before_j);
+  ++solves_;
   max_sweeps_seen_ = std::max(max_sweeps_seen_, last_sweeps_);
   max_residual_seen_ = std::max(max_residual_seen_, last_residual_);
   for (std::size_t i = 0; i < x_.size(); ++i)
-    if (!fixed_[i]) v_[i] += (1.0 / dt_s) * (x_[i] - predicted[i]);
+    if (!fixed_[i]) v_[i] += (1.0 / dt_s) * (x_[i] - predicted_[i]);
 }
 
 ChainmailNet::LinkStretch ChainmailNet::largest_stretch() const {

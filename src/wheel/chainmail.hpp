@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/state_archive.hpp"
+#include "pfw/kernels/tension_link.hpp"
 #include "pfw/kernels/vec3.hpp"
 
 namespace pfw::wheel {
@@ -44,6 +45,12 @@ public:
   // remaining relative change, and the largest elastic strain of a taut
   // link, T / (k L) (how inextensible the taut mail was).
   int max_sweeps() const { return max_sweeps_seen_; }
+  double mean_sweeps() const { return solves_ > 0 ? static_cast<double>(total_sweeps_) / static_cast<double>(solves_) : 0.0; }
+  // Whether each step's sweeps start from the last step's multipliers (the
+  // default) or from zero: the same equations and tolerance, fewer sweeps.
+  void set_warm_start(bool on) { warm_start_ = on; }
+  // The solve's stopping rule alone (set_compliant_links sets it too).
+  void set_link_solve(int max_sweeps, double tolerance) { max_sweeps_ = max_sweeps; tolerance_ = tolerance; }
   double max_residual() const { return max_residual_seen_; }
   double max_link_strain() const { return max_strain_seen_; }
   // The link stretched most beyond its rest length now, by geometry:
@@ -83,7 +90,11 @@ public:
   void set_fixed_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps);
   // Sets any node's state (an initial condition) and whether it is fixed.
   void set_node_state(std::uint32_t node, k::Vec3 x_m, k::Vec3 v_mps);
-  void set_fixed(std::uint32_t node, bool fixed) { fixed_[node] = fixed ? 1 : 0; forces_ready_ = false; }
+  void set_fixed(std::uint32_t node, bool fixed) {
+    fixed_[node] = fixed ? 1 : 0;
+    forces_ready_ = false;
+    coeffs_dt_s_ = -1.0;  // a link's inverse masses changed
+  }
   bool is_fixed(std::uint32_t node) const { return fixed_[node] != 0; }
   double node_mass_kg(std::uint32_t node) const { return mass_[node]; }
   // Contact forces added at every force evaluation: hook(x, v, f, dt_s) adds
@@ -101,7 +112,10 @@ public:
   // The net's state (common/state_archive.hpp): nodes, forces and the
   // running integrals; its links and masses come from the config.
   void save_state(state::Writer& w) const { state_fields(w, *this); }
-  void load_state(state::Reader& r) { state_fields(r, *this); }
+  void load_state(state::Reader& r) {
+    state_fields(r, *this);
+    coeffs_dt_s_ = -1.0;  // the fixed nodes may differ
+  }
 
 private:
   template <class Archive, class Self>
@@ -118,9 +132,12 @@ private:
     ar.field("last_sweeps", s.last_sweeps_); ar.field("last_residual", s.last_residual_);
     ar.field("max_sweeps_seen", s.max_sweeps_seen_); ar.field("max_residual_seen", s.max_residual_seen_);
     ar.field("max_strain_seen", s.max_strain_seen_);
+    ar.field("lambda", s.lambda_);  // the next step's warm start
+    ar.field("total_sweeps", s.total_sweeps_); ar.field("solves", s.solves_);
   }
   void compute_forces(k::Vec3 gravity_mps2, double dt_s);
   void solve_compliant_links(double dt_s);
+  std::vector<std::uint32_t> sweep_order() const;
 
   std::vector<k::Vec3> x_, v_, f_, ext_;
   std::vector<double> mass_;
@@ -132,9 +149,18 @@ private:
   bool compliant_ = false;
   std::vector<double> link_k_, link_c_, lambda_;
   std::vector<k::Vec3> x_start_;  // compliant: the nodes at the start of the step (the end of the last)
+  std::vector<k::Vec3> predicted_;  // compliant: the nodes after the drift, before the links' solve
+  struct SolveLink {  // a link as the sweeps read it, in their order (sweep_order)
+    std::uint32_t a, b, link;
+    k::CompliantLinkCoeffs coeffs;  // for steps of coeffs_dt_s_
+  };
+  std::vector<SolveLink> solve_links_;
+  double coeffs_dt_s_ = -1.0;
   int max_sweeps_ = 0, last_sweeps_ = 0;
   double tolerance_ = 0, last_residual_ = 0;
   int max_sweeps_seen_ = 0;
+  bool warm_start_ = true;
+  std::int64_t total_sweeps_ = 0, solves_ = 0;
   double max_residual_seen_ = 0, max_strain_seen_ = 0;
   double elastic_j_ = 0, dissipated_j_ = 0, damping_power_w_ = 0, damping_power_before_w_ = 0;
   bool forces_ready_ = false;

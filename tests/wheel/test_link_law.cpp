@@ -3,6 +3,7 @@
 // mesh's links standing for the same sheet whatever the mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "wheel/carcass.hpp"
 #include "wheel/carcass_mesh.hpp"
+#include "wheel/chainmail.hpp"
 
 namespace pfw::wheel {
 namespace {
@@ -160,6 +162,101 @@ TEST(LinkLaw, KelvinVoigtLinksDampTheSheetTheSameOnAnyMesh) {
   const double coarse = strip_mode_decay_per_s(8, dt, ratio_law), fine = strip_mode_decay_per_s(16, dt, ratio_law);
   std::printf("damping ratio per link: decay %.5g 1/s on 8 links, %.5g 1/s on 16\n", coarse, fine);
   EXPECT_LT(fine / coarse, 0.6) << "a damping ratio per link follows the mesh (expected about 1/2)";
+}
+
+}  // namespace
+}  // namespace pfw::wheel
+
+namespace pfw::wheel {
+namespace {
+
+// The links' implicit solve starts each step from the last step's
+// multipliers (ChainmailNet::set_warm_start, on by default) instead of
+// from zero: the same equations and the same stopping rule (no multiplier
+// changing by more than the tolerance of the largest in a sweep), so the
+// step it returns must be as close to the equations' solution as the cold
+// start's, in fewer sweeps. The full-scale carcass (64 x 24, the ring law,
+// 5 kg/m^2), its beads clamped, under the charge's outward pressure
+// (5 kPa, about the 131 rpm charge's on the tread: rho_bulk omega^2 R h)
+// and a contact patch's load (2 kN over a 60-degree arc) that moves around
+// it at the 131 rpm tread speed, so that the tensions change every step as
+// in the drop. Every 25th step of 0.1 s at the drop test's step, the same
+// state is also stepped cold and with a solve converged to 1e-13 (the
+// reference); the error is the largest node distance from the reference.
+TEST(LinkLaw, WarmStartedSolveIsAsCloseToTheSolutionAsAColdOneInFewerSweeps) {
+  CarcassGeometry g;
+  const CarcassMesh mesh = make_carcass_mesh(g);
+  ChainmailNet net = make_chainmail(mesh, 5.0, 1.0, 0.0);
+  const double k_ring = ring_axial_stiffness_n_per_m(1.93e11, 0.004, 0.0008), tau = 1e-5;
+  const std::vector<double> width = link_widths_m(mesh);
+  std::vector<double> ks(net.links().size()), cs(ks.size());
+  for (std::size_t l = 0; l < ks.size(); ++l) {
+    ks[l] = k_ring * width[l] / net.links()[l].rest_length_m;
+    cs[l] = ks[l] * tau;
+  }
+  const double tol = 1e-4;  // the configs' carcass.link_solve_tolerance
+  net.set_compliant_links(ks, cs, 200, tol);
+  const double dt = 4.878e-5, omega = 131.0 * 2.0 * 3.141592653589793 / 60.0;
+  const std::size_t nn = net.nodes();
+  // Each free node's share of the pressure: its triangles' area / 3 along
+  // its outward radial direction.
+  std::vector<double> node_area(nn, 0.0);
+  for (const auto& t : mesh.triangles) {
+    const double a = 0.5 * k::norm(k::cross(mesh.nodes_m[t[1]] - mesh.nodes_m[t[0]], mesh.nodes_m[t[2]] - mesh.nodes_m[t[0]]));
+    for (std::uint32_t v : t) node_area[v] += a / 3.0;
+  }
+  auto loads = [&](double t_s) {
+    std::vector<k::Vec3> f(nn);
+    const double patch = omega * t_s;  // the patch's angle about the axle
+    double patch_area = 0.0;
+    for (std::size_t i = 0; i < nn; ++i) {
+      const k::Vec3 p = mesh.nodes_m[i];
+      const double r = std::hypot(p.x, p.y);
+      const double off = std::remainder(std::atan2(p.y, p.x) - patch, 2.0 * 3.141592653589793);
+      if (std::fabs(off) < 3.141592653589793 / 6.0) patch_area += node_area[i];
+      f[i] = (5e3 * node_area[i] / r) * k::Vec3{p.x, p.y, 0.0};
+    }
+    for (std::size_t i = 0; i < nn; ++i) {
+      const k::Vec3 p = mesh.nodes_m[i];
+      const double r = std::hypot(p.x, p.y);
+      const double off = std::remainder(std::atan2(p.y, p.x) - patch, 2.0 * 3.141592653589793);
+      if (std::fabs(off) < 3.141592653589793 / 6.0) f[i] += (-2e3 * node_area[i] / patch_area / r) * k::Vec3{p.x, p.y, 0.0};
+    }
+    return f;
+  };
+  auto largest_distance = [](const ChainmailNet& a, const ChainmailNet& b) {
+    double d = 0.0;
+    for (std::size_t i = 0; i < a.nodes(); ++i) d = std::max(d, k::norm(a.positions()[i] - b.positions()[i]));
+    return d;
+  };
+  double worst_warm = 0.0, worst_cold = 0.0, sweeps_warm = 0.0, sweeps_cold = 0.0;
+  int compared = 0;
+  for (int s = 0; s < 2050; ++s) {
+    const std::vector<k::Vec3> f = loads((s + 1) * dt);
+    if (s >= 50 && s % 25 == 0) {  // past the first steps' transient from the unloaded shape
+      ChainmailNet cold = net, ref = net;
+      cold.set_warm_start(false);
+      ref.set_link_solve(100000, 1e-13);
+      for (ChainmailNet* c : {&cold, &ref}) {
+        c->set_external_forces(f);
+        c->step(dt, {0, -9.81, 0});
+      }
+      net.set_external_forces(f);
+      net.step(dt, {0, -9.81, 0});
+      worst_warm = std::max(worst_warm, largest_distance(net, ref));
+      worst_cold = std::max(worst_cold, largest_distance(cold, ref));
+      sweeps_warm += net.last_sweeps();
+      sweeps_cold += cold.last_sweeps();
+      ++compared;
+      continue;
+    }
+    net.set_external_forces(f);
+    net.step(dt, {0, -9.81, 0});
+  }
+  std::printf("%d steps compared: largest node error %.3g m warm, %.3g m cold; mean sweeps %.1f warm, %.1f cold\n",
+              compared, worst_warm, worst_cold, sweeps_warm / compared, sweeps_cold / compared);
+  EXPECT_LE(worst_warm, worst_cold);
+  EXPECT_LT(sweeps_warm, sweeps_cold);
 }
 
 }  // namespace

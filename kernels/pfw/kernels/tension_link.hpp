@@ -50,23 +50,39 @@ struct LinkCorrection {
   double dlambda = 0;
   Vec3 n;
 };
-PFW_HD inline LinkCorrection compliant_link_step(Vec3 xa, Vec3 xb, Vec3 xa0, Vec3 xb0, double wa, double wb,
-                                                 double rest_length_m, double stiffness_n_per_m,
-                                                 double damping_ns_per_m, double dt_s, double lambda) {
+// What a link's update needs that does not change within a step (computed
+// once per step, not once per sweep: the same operations, so the same bits).
+struct CompliantLinkCoeffs {
+  double wa = 0, wb = 0, rest_length_m = 0;
+  double alpha = 0;        // compliance over dt^2: 1 / (k dt^2)
+  double gamma = 0;        // c / (k dt)
+  double denominator = 0;  // (1 + gamma) (wa + wb) + alpha
+};
+PFW_HD inline CompliantLinkCoeffs compliant_link_coeffs(double wa, double wb, double rest_length_m,
+                                                        double stiffness_n_per_m, double damping_ns_per_m,
+                                                        double dt_s) {
+  CompliantLinkCoeffs k;
+  k.wa = wa;
+  k.wb = wb;
+  k.rest_length_m = rest_length_m;
+  k.alpha = 1.0 / (stiffness_n_per_m * dt_s * dt_s);
+  k.gamma = damping_ns_per_m / (stiffness_n_per_m * dt_s);
+  k.denominator = (1.0 + k.gamma) * (wa + wb) + k.alpha;
+  return k;
+}
+PFW_HD inline LinkCorrection compliant_link_update(Vec3 xa, Vec3 xb, Vec3 xa0, Vec3 xb0, const CompliantLinkCoeffs& k,
+                                                   double lambda) {
   LinkCorrection out;
   const Vec3 d = xb - xa;
   const double len = norm(d);
-  if (len == 0.0 || wa + wb == 0.0) return out;
-  const double c = len - rest_length_m;
-  if (c <= 0.0 && lambda == 0.0) return out;  // slack and never pulled this step
+  if (len == 0.0 || k.wa + k.wb == 0.0) return out;
+  const double c = len - k.rest_length_m;
+  if (c <= 0.0 && lambda == 0.0) return out;  // slack and not pulled yet this step
   out.n = (1.0 / len) * d;
-  const double alpha = 1.0 / (stiffness_n_per_m * dt_s * dt_s);
-  const double gamma = damping_ns_per_m / (stiffness_n_per_m * dt_s);
   const double moved = dot(out.n, (xb - xb0) - (xa - xa0));
-  double dl = (-c - alpha * lambda - gamma * moved) / ((1.0 + gamma) * (wa + wb) + alpha);
+  double dl = (-c - k.alpha * lambda - k.gamma * moved) / k.denominator;
   if (lambda + dl > 0.0) dl = -lambda;  // a link never pushes
   out.dlambda = dl;
   return out;
 }
-
 }  // namespace pfw::k
