@@ -138,9 +138,13 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
   };
   auto cell_index = [&](long ix, long iy, long iz) { return static_cast<std::size_t>((ix * ny + iy) * nz + iz); };
   const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
-  std::vector<std::vector<std::uint32_t>> cell_tris(ncell);
+  // The triangles' boxes (expanded by reach) binned into the cells, as one
+  // flat list per cell in triangle order (counted, then filled: a vector per
+  // cell cost more than the search, allocated anew at every build).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> tri_ids;  // (wall, tri)
   std::vector<std::array<double, 6>> tri_box;  // per id: the triangle's bounding box, x0 x1 y0 y1 z0 z1
+  std::vector<std::array<long, 6>> tri_cells;  // per id: its cell range, ix0 ix1 iy0 iy1 iz0 iz1
+  std::vector<std::uint32_t> cell_start(ncell + 1, 0);
   for (std::size_t wi = 0; wi < walls.size(); ++wi) {
     const Wall& w = walls[wi];
     if (w.kind != WallKind::mesh) continue;
@@ -155,15 +159,33 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
       const double y0 = box[2] - reach, y1 = box[3] + reach;
       const double z0 = box[4] - reach, z1 = box[5] + reach;
       if (x1 < lo.x || x0 > hi.x || y1 < lo.y || y0 > hi.y || z1 < lo.z || z0 > hi.z) continue;
-      const auto id = static_cast<std::uint32_t>(tri_ids.size());
       tri_ids.emplace_back(static_cast<std::uint32_t>(wi), static_cast<std::uint32_t>(t));
       tri_box.push_back(box);
-      for (long ix = cell_of(x0, lo.x, nx); ix <= cell_of(x1, lo.x, nx); ++ix)
-        for (long iy = cell_of(y0, lo.y, ny); iy <= cell_of(y1, lo.y, ny); ++iy)
-          for (long iz = cell_of(z0, lo.z, nz); iz <= cell_of(z1, lo.z, nz); ++iz)
-            cell_tris[cell_index(ix, iy, iz)].push_back(id);
+      const std::array<long, 6> cr{cell_of(x0, lo.x, nx), cell_of(x1, lo.x, nx), cell_of(y0, lo.y, ny),
+                                   cell_of(y1, lo.y, ny), cell_of(z0, lo.z, nz), cell_of(z1, lo.z, nz)};
+      tri_cells.push_back(cr);
+      for (long ix = cr[0]; ix <= cr[1]; ++ix)
+        for (long iy = cr[2]; iy <= cr[3]; ++iy)
+          for (long iz = cr[4]; iz <= cr[5]; ++iz) ++cell_start[cell_index(ix, iy, iz) + 1];
     }
   }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  std::vector<std::uint32_t> cell_items(cell_start[ncell]);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t id = 0; id < tri_cells.size(); ++id) {
+      const std::array<long, 6>& cr = tri_cells[id];
+      for (long ix = cr[0]; ix <= cr[1]; ++ix)
+        for (long iy = cr[2]; iy <= cr[3]; ++iy)
+          for (long iz = cr[4]; iz <= cr[5]; ++iz) cell_items[fill[cell_index(ix, iy, iz)]++] = static_cast<std::uint32_t>(id);
+    }
+  }
+  struct Span {  // a list of triangle ids
+    const std::uint32_t *b, *e;
+    const std::uint32_t* begin() const { return b; }
+    const std::uint32_t* end() const { return e; }
+  };
+  auto cell_list = [&](std::size_t c) { return Span{cell_items.data() + cell_start[c], cell_items.data() + cell_start[c + 1]}; };
   // Each particle's candidates, in blocks of particles run in parallel and
   // joined in block order: the list is the serial loop's, at any thread count.
   constexpr std::size_t kBlock = 256;
@@ -179,22 +201,21 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
       const double r = radius[i] + 2.0 * half_skin_m[i];
       const double extra = r - reach;  // > 0: a wide particle
       const double rb = r * (1.0 + 1e-9);
-      const std::vector<std::uint32_t>* list =
-          &cell_tris[cell_index(cell_of(x[i], lo.x, nx), cell_of(y[i], lo.y, ny), cell_of(z[i], lo.z, nz))];
+      Span list = cell_list(cell_index(cell_of(x[i], lo.x, nx), cell_of(y[i], lo.y, ny), cell_of(z[i], lo.z, nz)));
       if (extra > 0.0) {
         ids.clear();
         for (long ix = cell_of(p.x - extra, lo.x, nx); ix <= cell_of(p.x + extra, lo.x, nx); ++ix)
           for (long iy = cell_of(p.y - extra, lo.y, ny); iy <= cell_of(p.y + extra, lo.y, ny); ++iy)
             for (long iz = cell_of(p.z - extra, lo.z, nz); iz <= cell_of(p.z + extra, lo.z, nz); ++iz) {
-              const std::vector<std::uint32_t>& l = cell_tris[cell_index(ix, iy, iz)];
+              const Span l = cell_list(cell_index(ix, iy, iz));
               ids.insert(ids.end(), l.begin(), l.end());
             }
         std::sort(ids.begin(), ids.end());
         ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-        list = &ids;
+        list = Span{ids.data(), ids.data() + ids.size()};
       }
       const std::size_t before = found.size();
-      for (std::uint32_t id : *list) {
+      for (std::uint32_t id : list) {
         // A triangle whose box is farther than r from p is too (most of a
         // cell's list): six comparisons instead of the closest-point search.
         // (rb: r and a margin far above the round-off of either test.)
