@@ -327,12 +327,26 @@ void Simulation::choose_half_skins() {
 
 void Simulation::rebuild() {
   const std::size_t n = parts_.size();
-  // 1. Keep the history of the contacts that are touching now.
+  // 1. Keep the history of the contacts that are touching now: the old
+  // lists themselves where the particles keep their indices (a merge per
+  // particle, in parallel, below), a list of them where they are re-sorted.
+  const bool resort = p_.sort_every_builds > 0 && builds_ % p_.sort_every_builds == 0;
   struct Carried { std::uint32_t i, j; k::ContactHistory h; k::RollingHistory r; };
   std::vector<Carried> carried;
-  for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (pair_touch_[k])
-      carried.push_back({pairs_.i[k], pairs_.j[k], pair_hist_[k], rolling_ ? pair_roll_[k] : k::RollingHistory{}});
+  PairList old_pairs;
+  std::vector<k::ContactHistory> old_hist;
+  std::vector<k::RollingHistory> old_roll;
+  std::vector<std::uint8_t> old_touch;
+  if (resort) {
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      if (pair_touch_[k])
+        carried.push_back({pairs_.i[k], pairs_.j[k], pair_hist_[k], rolling_ ? pair_roll_[k] : k::RollingHistory{}});
+  } else {
+    std::swap(old_pairs, pairs_);
+    old_hist.swap(pair_hist_);
+    old_roll.swap(pair_roll_);
+    old_touch.swap(pair_touch_);
+  }
 
   // 2. Periodic: every particle back into the slab (a translation by whole
   // periods: no contact, history or energy changes). Bin; every
@@ -343,7 +357,7 @@ void Simulation::rebuild() {
   }
   const double cell = 2.0 * rmax_m_ + p_.skin_m;
   grid_.bin(parts_.x_m.data(), parts_.y_m.data(), parts_.z_m.data(), n, cell, p_.periodic);
-  if (p_.sort_every_builds > 0 && builds_ % p_.sort_every_builds == 0) {
+  if (resort) {
     const std::vector<std::size_t> order = grid_.spatial_order();
     std::vector<std::uint32_t> new_of_old(n);
     for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
@@ -376,13 +390,30 @@ void Simulation::rebuild() {
                     half_skin_m_.data(), n, 0.5 * p_.skin_m, pairs_);
   const std::size_t np = pairs_.size();
   // History slots are only read while a pair touches, and a pair that
-  // starts touching zeroes its history: no need to clear them here.
-  pair_hist_.resize(np);
-  if (rolling_) pair_roll_.resize(np);
+  // starts touching zeroes its history; the slots of the others are zero.
+  pair_hist_.assign(np, k::ContactHistory{});
+  if (rolling_) pair_roll_.assign(np, k::RollingHistory{});
   pair_touch_.assign(np, 0);
 
-  // 4. Carry the history over by a merge of the two sorted lists. Every
+  // 4. Carry the history over by a merge of sorted lists: each particle's
+  // old and new partners (or the carried list against the new one). Every
   // touching pair is within reach, so each carried contact is found.
+  if (!resort && !old_pairs.first.empty()) {
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t k = pairs_.first[i];
+      const std::uint32_t k1 = pairs_.first[i + 1];
+      for (std::uint32_t o = old_pairs.first[i]; o < old_pairs.first[i + 1] && k < k1; ++o) {
+        if (!old_touch[o]) continue;
+        while (k < k1 && pairs_.j[k] < old_pairs.j[o]) ++k;
+        if (k < k1 && pairs_.j[k] == old_pairs.j[o]) {
+          pair_hist_[k] = old_hist[o];
+          if (rolling_) pair_roll_[k] = old_roll[o];
+          pair_touch_[k] = 1;
+        }
+      }
+    }
+  }
   std::size_t k = 0;
   for (const Carried& c : carried) {
     while (k < np && (pairs_.i[k] < c.i || (pairs_.i[k] == c.i && pairs_.j[k] < c.j))) ++k;
