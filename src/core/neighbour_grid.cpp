@@ -111,6 +111,16 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
   static constexpr int kHalf[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
                                        {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
                                        {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
+  // Each particle's position and radius in cell order (its wide flag in the
+  // fourth place as a negative radius): the search reads each neighbour
+  // cell as one contiguous run instead of gathering from four arrays.
+  struct Packed { double x, y, z, r; };
+  std::vector<Packed> packed(n);
+#pragma omp parallel for schedule(static) if (n >= 4096)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = cell_items_[k];
+    packed[k] = Packed{x[i], y[i], z[i], wide[i] ? -1.0 : radius[i]};
+  }
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1)
   for (std::size_t b = 0; b < nblocks; ++b) {
     std::vector<std::uint64_t>& f = found[b];
@@ -124,19 +134,25 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
       long cx, cy, cz;
       cell_coords(i, cx, cy, cz);
       const long cell = static_cast<long>(cell_of_[i]);
-      const double ri = radius[i] + 2.0 * half_skin_base_m;
-      auto test = [&](std::uint32_t j) {
-        if (wide[j]) return;
-        const double reach = ri + radius[j];
-        if (dist2(i, j) < reach * reach) f.push_back(key(i, j));
+      const Packed pi = packed[kk];
+      const double ri = pi.r + 2.0 * half_skin_base_m;
+      // The distance as dist2(i, j) computes it (the same operations).
+      auto scan = [&](std::uint32_t from, std::uint32_t to) {
+        for (std::uint32_t k = from; k < to; ++k) {
+          const Packed& q = packed[k];
+          if (q.r < 0.0) continue;  // wide: its own pass below
+          double d[3] = {pi.x - q.x, pi.y - q.y, pi.z - q.z};
+          if (pa >= 0) d[pa] -= per.image(d[pa]);
+          const double reach = ri + q.r;
+          if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) f.push_back(key(i, cell_items_[k]));
+        }
       };
-      for (std::uint32_t k = static_cast<std::uint32_t>(kk) + 1; k < cell_start_[static_cast<std::size_t>(cell) + 1]; ++k)
-        test(cell_items_[k]);
+      scan(static_cast<std::uint32_t>(kk) + 1, cell_start_[static_cast<std::size_t>(cell) + 1]);
       for (const auto& o : kHalf) {
         const long ix = wrap_index(0, cx + o[0]), iy = wrap_index(1, cy + o[1]), iz = wrap_index(2, cz + o[2]);
         if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) continue;
         const std::size_t c = cell_at(ix, iy, iz);
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) test(cell_items_[k]);
+        scan(cell_start_[c], cell_start_[c + 1]);
       }
     }
   }
