@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/scratch_array.hpp"
 #include "pfw/kernels/integrator.hpp"
 
 namespace pfw {
@@ -521,11 +522,12 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
   }
   const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
   const k::Vec3 w{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
-  WallHit hits[kWallSlots];
-  const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits, kWallSlots);
-  WallSlot next[kWallSlots];
+  ScratchArray<WallHit, kWallSlots> hits;
+  const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits.data(), kWallSlots);
+  ScratchArray<WallSlot, kWallSlots> next;
   for (int h = 0; h < nh; ++h) {
     const WallHit& hit = hits[h];
+    next[h] = WallSlot{};
     next[h].wall = hit.wall;
     next[h].element = hit.element;
     for (int o = 0; o < used; ++o)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/units.hpp"
+#include "core/scratch_array.hpp"
 
 namespace pfw {
 
@@ -169,7 +170,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
           for (long iz = cr[4]; iz <= cr[5]; ++iz) ++cell_start[cell_index(ix, iy, iz) + 1];
     }
   }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  for (std::size_t q = 0; q < ncell; ++q) cell_start[q + 1] += cell_start[q];
   std::vector<std::uint32_t> cell_items(cell_start[ncell]);
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
@@ -185,7 +186,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
     const std::uint32_t* begin() const { return b; }
     const std::uint32_t* end() const { return e; }
   };
-  auto cell_list = [&](std::size_t c) { return Span{cell_items.data() + cell_start[c], cell_items.data() + cell_start[c + 1]}; };
+  auto cell_list = [&](std::size_t q) { return Span{cell_items.data() + cell_start[q], cell_items.data() + cell_start[q + 1]}; };
   // Each particle's candidates, in blocks of particles run in parallel and
   // joined in block order: the list is the serial loop's, at any thread count.
   constexpr std::size_t kBlock = 256;
@@ -274,7 +275,7 @@ int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& can
   // Mesh triangles: faces first, then edges/vertices not already covered.
   struct MeshHit { int wall, tri; k::TriangleGeom tg; };
   constexpr int kMaxMesh = 16;
-  MeshHit mh[kMaxMesh];
+  ScratchArray<MeshHit, kMaxMesh> mh;
   int nm = 0;
   for (std::uint32_t c = cand.start[i]; c < cand.start[i + 1] && nm < kMaxMesh; ++c) {
     const Wall& w = walls[cand.wall_and_tri_wall[c]];
