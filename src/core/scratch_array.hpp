@@ -19,7 +19,6 @@ class ScratchArray {
 public:
   T* data() { return reinterpret_cast<T*>(raw_); }
   T& operator[](int i) { return data()[i]; }
-  static constexpr std::size_t size() { return N; }
 };
 
 }  // namespace pfw

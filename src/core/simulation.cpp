@@ -545,17 +545,12 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
     // and a rigid wall's field, taken there too, gives the same number.
     const k::Vec3 on_wall = p - (r - hit.geom.overlap_m) * hit.geom.normal;
     std::array<double, 3> wgt{};
+    double m_eff = m;  // against an infinitely heavy wall
     if (wall.deformable) {
       const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
       wgt = barycentric_weights(on_wall, wall.vertices_m[static_cast<std::size_t>(tri[0])],
                                 wall.vertices_m[static_cast<std::size_t>(tri[1])],
                                 wall.vertices_m[static_cast<std::size_t>(tri[2])]);
-    }
-    const k::Vec3 v_wall = wall.deformable ? wall.velocity_at_weights(hit.element, wgt) : wall.velocity_at(on_wall, hit.element);
-    const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
-    double m_eff = m;  // against an infinitely heavy wall
-    if (wall.deformable) {
-      const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
       if (!wall.vertex_inverse_mass_per_kg.empty()) {
         double inv_point = 0.0;  // 1 / (the mesh point's apparent mass)
         for (int c = 0; c < 3; ++c)
@@ -564,6 +559,8 @@ void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, Wal
         m_eff = m / (1.0 + m * inv_point);
       }
     }
+    const k::Vec3 v_wall = wall.deformable ? wall.velocity_at_weights(hit.element, wgt) : wall.velocity_at(on_wall, hit.element);
+    const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
     const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m_eff);
     const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
                                                 next[h].history, &next[h].rolling, dt);

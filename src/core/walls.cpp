@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 
 #include "common/units.hpp"
@@ -146,6 +147,11 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
   std::vector<std::array<double, 6>> tri_box;  // per id: the triangle's bounding box, x0 x1 y0 y1 z0 z1
   std::vector<std::array<long, 6>> tri_cells;  // per id: its cell range, ix0 ix1 iy0 iy1 iz0 iz1
   std::vector<std::uint32_t> cell_start(ncell + 1, 0);
+  auto for_cells = [&](const std::array<long, 6>& cr, auto&& visit) {  // each cell of a range, in grid order
+    for (long ix = cr[0]; ix <= cr[1]; ++ix)
+      for (long iy = cr[2]; iy <= cr[3]; ++iy)
+        for (long iz = cr[4]; iz <= cr[5]; ++iz) visit(cell_index(ix, iy, iz));
+  };
   for (std::size_t wi = 0; wi < walls.size(); ++wi) {
     const Wall& w = walls[wi];
     if (w.kind != WallKind::mesh) continue;
@@ -165,9 +171,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
       const std::array<long, 6> cr{cell_of(x0, lo.x, nx), cell_of(x1, lo.x, nx), cell_of(y0, lo.y, ny),
                                    cell_of(y1, lo.y, ny), cell_of(z0, lo.z, nz), cell_of(z1, lo.z, nz)};
       tri_cells.push_back(cr);
-      for (long ix = cr[0]; ix <= cr[1]; ++ix)
-        for (long iy = cr[2]; iy <= cr[3]; ++iy)
-          for (long iz = cr[4]; iz <= cr[5]; ++iz) ++cell_start[cell_index(ix, iy, iz) + 1];
+      for_cells(cr, [&](std::size_t q) { ++cell_start[q + 1]; });
     }
   }
   for (std::size_t q = 0; q < ncell; ++q) cell_start[q + 1] += cell_start[q];
@@ -175,18 +179,11 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t id = 0; id < tri_cells.size(); ++id) {
-      const std::array<long, 6>& cr = tri_cells[id];
-      for (long ix = cr[0]; ix <= cr[1]; ++ix)
-        for (long iy = cr[2]; iy <= cr[3]; ++iy)
-          for (long iz = cr[4]; iz <= cr[5]; ++iz) cell_items[fill[cell_index(ix, iy, iz)]++] = static_cast<std::uint32_t>(id);
+      for_cells(tri_cells[id], [&](std::size_t q) { cell_items[fill[q]++] = static_cast<std::uint32_t>(id); });
     }
   }
-  struct Span {  // a list of triangle ids
-    const std::uint32_t *b, *e;
-    const std::uint32_t* begin() const { return b; }
-    const std::uint32_t* end() const { return e; }
-  };
-  auto cell_list = [&](std::size_t q) { return Span{cell_items.data() + cell_start[q], cell_items.data() + cell_start[q + 1]}; };
+  using Span = std::span<const std::uint32_t>;  // a list of triangle ids
+  auto cell_list = [&](std::size_t q) { return Span(cell_items.data() + cell_start[q], cell_start[q + 1] - cell_start[q]); };
   // Each particle's candidates, in blocks of particles run in parallel and
   // joined in block order: the list is the serial loop's, at any thread count.
   constexpr std::size_t kBlock = 256;
@@ -213,7 +210,7 @@ void build_mesh_candidates(const std::vector<Wall>& walls, const double* x, cons
             }
         std::sort(ids.begin(), ids.end());
         ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-        list = Span{ids.data(), ids.data() + ids.size()};
+        list = Span(ids);
       }
       const std::size_t before = found.size();
       for (std::uint32_t id : list) {

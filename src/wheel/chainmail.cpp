@@ -53,20 +53,12 @@ void ChainmailNet::set_compliant_links(std::vector<double> stiffness_n_per_m, st
   coeffs_dt_s_ = -1.0;
 }
 
-// The links' implicit solve of the step: the free nodes have drifted to
-// their predicted positions; the links pull them back (positions and, by
-// the same displacement over dt, velocities), the fixed nodes stay where
-// they are prescribed. The tensions then act on the fixed nodes (the
-// beads' load on the rim) through compute_forces. Energy: the links' work on
-// all nodes over the step, F . (x_end - x_start) with F the solved tensions
-// (first order, as the rig's load work), less the change of their elastic
-// energy, is what the solve dissipated.
 // The order of the sweeps: the links coloured greedily so that no two of a
 // colour share a node, colour by colour, each in link order. Consecutive
-// updates are then independent and the processor overlaps them; in link
-// order each waited for the last (they share a node), and a sweep took the
-// latency of the whole chain. A Gauss-Seidel sweep in any fixed order
-// converges to the same solution.
+// updates are then independent and the processor may overlap them; in link
+// order each waits for the last (they share a node). On small.yaml, one run
+// each: 16.0 ns per link update in link order, 14.2 in colours. A
+// Gauss-Seidel sweep in any fixed order converges to the same solution.
 std::vector<std::uint32_t> ChainmailNet::sweep_order() const {
   const std::size_t nl = links_.size();
   std::vector<std::vector<std::uint32_t>> colours;  // links of each colour, in link order
@@ -89,6 +81,14 @@ std::vector<std::uint32_t> ChainmailNet::sweep_order() const {
   return order;
 }
 
+// The links' implicit solve of the step: the free nodes have drifted to
+// their predicted positions; the links pull them back (positions and, by
+// the same displacement over dt, velocities), the fixed nodes stay where
+// they are prescribed. The tensions then act on the fixed nodes (the
+// beads' load on the rim) through compute_forces. Energy: the links' work on
+// all nodes over the step, F . (x_end - x_start) with F the solved tensions
+// (first order, as the rig's load work), less the change of their elastic
+// energy, is what the solve dissipated.
 void ChainmailNet::solve_compliant_links(double dt_s) {
   const std::size_t nl = links_.size();
   if (coeffs_dt_s_ != dt_s) {  // once per step length and set of fixed nodes, not once per sweep
