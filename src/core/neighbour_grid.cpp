@@ -124,37 +124,68 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1)
   for (std::size_t b = 0; b < nblocks; ++b) {
     std::vector<std::uint64_t>& f = found[b];
-    f.reserve(kBlock * 8);
+    // Every candidate's key is written and the count advanced by whether it
+    // is within reach: no branch on the distance, which a dense bed makes
+    // unpredictable (about a third of the candidates are listed).
+    f.resize(kBlock * 8);
+    std::size_t used = 0;
     const std::size_t k0 = b * kBlock, k1 = std::min(n, k0 + kBlock);
     // Walk particles in cell order (cell_items_), so that a block's
-    // particles share cells and their neighbours stay in cache.
+    // particles share cells and their neighbours stay in cache. The 13
+    // forward cells are found once per cell, as runs of the particle order:
+    // cells adjacent in z are adjacent in it, so (ix, iy, iz-1..iz+1) is one
+    // run, and the stencil is 5 runs (13 single cells along a periodic z).
+    struct Run { std::uint32_t from, to; };
+    Run runs[13];
+    int nruns = 0;
+    long runs_cell = -1;
     for (std::size_t kk = k0; kk < k1; ++kk) {
       const std::uint32_t i = cell_items_[kk];
       if (wide[i]) continue;
-      long cx, cy, cz;
-      cell_coords(i, cx, cy, cz);
       const long cell = static_cast<long>(cell_of_[i]);
+      if (cell != runs_cell) {
+        runs_cell = cell;
+        nruns = 0;
+        long cx, cy, cz;
+        cell_coords(i, cx, cy, cz);
+        auto add_cells = [&](long ix, long iy, long z0, long z1) {  // z0..z1 on one (ix, iy) row
+          if (ix < 0 || iy < 0 || ix >= dims_[0] || iy >= dims_[1]) return;
+          z0 = std::max(z0, 0L);
+          z1 = std::min(z1, dims_[2] - 1);
+          if (z0 <= z1) runs[nruns++] = Run{cell_start_[cell_at(ix, iy, z0)], cell_start_[cell_at(ix, iy, z1) + 1]};
+        };
+        for (const auto& o : kHalf) {
+          const long ix = wrap_index(0, cx + o[0]), iy = wrap_index(1, cy + o[1]);
+          if (pa == 2) {
+            const long iz = wrap_index(2, cz + o[2]);
+            add_cells(ix, iy, iz, iz);
+          } else if (o[0] == 0 && o[1] == 0) {
+            add_cells(ix, iy, cz + 1, cz + 1);
+          } else if (o[2] == -1) {  // the row's first cell stands for all three
+            add_cells(ix, iy, cz - 1, cz + 1);
+          }
+        }
+      }
       const Packed pi = packed[kk];
       const double ri = pi.r + 2.0 * half_skin_base_m;
       // The distance as dist2(i, j) computes it (the same operations).
       auto scan = [&](std::uint32_t from, std::uint32_t to) {
+        if (used + (to - from) > f.size()) f.resize(std::max<std::size_t>(2 * f.size(), used + (to - from)));
+        std::uint64_t* dst = f.data();
         for (std::uint32_t k = from; k < to; ++k) {
           const Packed& q = packed[k];
-          if (q.r < 0.0) continue;  // wide: its own pass below
           double d[3] = {pi.x - q.x, pi.y - q.y, pi.z - q.z};
           if (pa >= 0) d[pa] -= per.image(d[pa]);
           const double reach = ri + q.r;
-          if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) f.push_back(key(i, cell_items_[k]));
+          dst[used] = key(i, cell_items_[k]);
+          // A wide partner (negative radius) has its own pass below.
+          used += static_cast<std::size_t>((q.r >= 0.0) & (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach));
         }
       };
       scan(static_cast<std::uint32_t>(kk) + 1, cell_start_[static_cast<std::size_t>(cell) + 1]);
-      for (const auto& o : kHalf) {
-        const long ix = wrap_index(0, cx + o[0]), iy = wrap_index(1, cy + o[1]), iz = wrap_index(2, cz + o[2]);
-        if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) continue;
-        const std::size_t c = cell_at(ix, iy, iz);
-        scan(cell_start_[c], cell_start_[c + 1]);
-      }
+      for (int r = 0; r < nruns; ++r) scan(runs[r].from, runs[r].to);
     }
+    f.resize(used);
   }
   // Wide particles, in index order: every partner within their reach, a
   // pair of two wide particles taken by the one of lower index.

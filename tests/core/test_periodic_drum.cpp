@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 
 #include "common/units.hpp"
 #include "core/charge_measures.hpp"
@@ -32,46 +33,53 @@ TEST(Periodic, WrapAndNearestImage) {
 }
 
 TEST(Periodic, PairsMatchBruteForceNearestImages) {
-  // A dense cloud in a slab 4.2 cells long along z, some particles up to a
-  // half skin outside it (as between builds), 2 % wide (skins up to the cap).
-  constexpr std::size_t n = 2500;
-  const double base = 0.0008, rmax = 0.007, cell = 2.0 * rmax + 2.0 * base;
-  const Periodic per{2, -0.021, 4.2 * cell};
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> pos(-0.07, 0.07), zpos(per.min_m - base, per.min_m + per.length_m + base),
-      rad(0.004, 0.007), u(0.0, 1.0);
-  std::vector<double> x(n), y(n), z(n), r(n), h(n);
-  std::size_t wide = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = pos(rng); y[i] = pos(rng); z[i] = zpos(rng); r[i] = rad(rng);
-    h[i] = base;
-    if (u(rng) < 0.02) { h[i] = base + 2.0 * rmax * u(rng); ++wide; }
-  }
-  ASSERT_GT(wide, 20u);
-  NeighbourGrid grid;
-  grid.bin(x.data(), y.data(), z.data(), n, cell, per);
-  PairList list;
-  grid.build_pairs(x.data(), y.data(), z.data(), r.data(), h.data(), n, base, list);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> want;
-  std::size_t across = 0;
-  for (std::uint32_t i = 0; i < n; ++i)
-    for (std::uint32_t j = i + 1; j < n; ++j) {
-      double dz = z[i] - z[j];
-      const double shift = per.image(dz);
-      dz -= shift;
-      const double dx = x[i] - x[j], dy = y[i] - y[j], reach = r[i] + r[j] + h[i] + h[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach) {
-        want.insert({i, j});
-        across += shift != 0.0;
-      }
+  // A dense cloud in a slab 4.2 cells long along the periodic axis (each of
+  // the three in turn: the search walks rows of cells along z, wrapped
+  // differently when z is the periodic one), some particles up to a half
+  // skin outside it (as between builds), 2 % wide (skins up to the cap).
+  for (int axis = 0; axis < 3; ++axis) {
+    SCOPED_TRACE("periodic axis " + std::to_string(axis));
+    constexpr std::size_t n = 2500;
+    const double base = 0.0008, rmax = 0.007, cell = 2.0 * rmax + 2.0 * base;
+    const Periodic per{axis, -0.021, 4.2 * cell};
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> pos(-0.07, 0.07),
+        ppos(per.min_m - base, per.min_m + per.length_m + base), rad(0.004, 0.007), u(0.0, 1.0);
+    std::vector<double> c[3] = {std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    std::vector<double> r(n), h(n);
+    std::size_t wide = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < 3; ++d) c[d][i] = d == axis ? ppos(rng) : pos(rng);
+      r[i] = rad(rng);
+      h[i] = base;
+      if (u(rng) < 0.02) { h[i] = base + 2.0 * rmax * u(rng); ++wide; }
     }
-  ASSERT_GT(across, 100u);  // the test sees pairs across the faces
-  ASSERT_EQ(list.size(), want.size());  // none missed, none twice
-  std::size_t k = 0;
-  for (const auto& [i, j] : want) {
-    ASSERT_EQ(list.i[k], i);
-    ASSERT_EQ(list.j[k], j);
-    ++k;
+    ASSERT_GT(wide, 20u);
+    NeighbourGrid grid;
+    grid.bin(c[0].data(), c[1].data(), c[2].data(), n, cell, per);
+    PairList list;
+    grid.build_pairs(c[0].data(), c[1].data(), c[2].data(), r.data(), h.data(), n, base, list);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> want;
+    std::size_t across = 0;
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t j = i + 1; j < n; ++j) {
+        double d[3] = {c[0][i] - c[0][j], c[1][i] - c[1][j], c[2][i] - c[2][j]};
+        const double shift = per.image(d[axis]);
+        d[axis] -= shift;
+        const double reach = r[i] + r[j] + h[i] + h[j];
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) {
+          want.insert({i, j});
+          across += shift != 0.0;
+        }
+      }
+    ASSERT_GT(across, 100u);  // the test sees pairs across the faces
+    ASSERT_EQ(list.size(), want.size());  // none missed, none twice
+    std::size_t k = 0;
+    for (const auto& [i, j] : want) {
+      ASSERT_EQ(list.i[k], i);
+      ASSERT_EQ(list.j[k], j);
+      ++k;
+    }
   }
 }
 
