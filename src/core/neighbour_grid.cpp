@@ -126,7 +126,8 @@ void NeighbourGrid::build_pairs(const double* x, const double* y, const double* 
     std::vector<std::uint64_t>& f = found[b];
     // Every candidate's key is written and the count advanced by whether it
     // is within reach: no branch on the distance, which a dense bed makes
-    // unpredictable (about a third of the candidates are listed).
+    // unpredictable (a fifth of the candidates listed, on the full-scale
+    // wheel's bench: docs/benchmarks.md).
     f.resize(kBlock * 8);
     std::size_t used = 0;
     const std::size_t k0 = b * kBlock, k1 = std::min(n, k0 + kBlock);
