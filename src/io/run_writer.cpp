@@ -53,6 +53,7 @@ static_assert(sizeof(EnergyLedger) == std::size(kEnergyFields) * sizeof(double),
 // for short runs and few enough chunks for long ones.
 constexpr hsize_t kSeriesChunkRows = 1024;
 
+
 // File access for a run's file: the metadata cache never evicts, so the
 // file's metadata reaches the disk only at a flush (every snapshot and
 // checkpoint) and whole; between flushes the file on disk stays as the last
@@ -88,6 +89,7 @@ public:
       : type_(type), cols_(cols), name_(name) {
     if (existing) {
       d_ = Handle(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+      path_ = object_path(d_.get());
       return;
     }
     const int rank = cols ? 2 : 1;
@@ -104,7 +106,13 @@ public:
     d_ = Handle(check(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                       "create dataset " + name),
                 H5Dclose);
+    path_ = object_path(d_.get());
     attr_string(d_.get(), "units", units_of(name));
+  }
+  // Closes the dataset, and opens it again in `file` (the same file, reopened).
+  void close() { d_.reset(); }
+  void reopen(hid_t file) {
+    d_ = Handle(check(H5Dopen2(file, path_.c_str(), H5P_DEFAULT), "open dataset " + path_), H5Dclose);
   }
   hid_t id() const { return d_.get(); }
   bool integer() const { return H5Tget_class(type_) == H5T_INTEGER; }
@@ -126,10 +134,19 @@ public:
   }
 
 private:
+  static std::string object_path(hid_t obj) {
+    const ssize_t n = H5Iget_name(obj, nullptr, 0);
+    if (n <= 0) h5_fail("get the path of a dataset");
+    std::string p(static_cast<std::size_t>(n) + 1, '\0');
+    H5Iget_name(obj, p.data(), p.size());
+    p.resize(static_cast<std::size_t>(n));
+    return p;
+  }
   Handle d_;
   hid_t type_ = -1;
   hsize_t cols_ = 0;
   std::string name_;
+  std::string path_;  // from the file's root, for reopen()
 };
 
 struct SnapshotInfo {
@@ -308,9 +325,11 @@ struct RunWriter::Impl {
   // Wall time spent writing (this session's: a resumed run counts from its
   // resume), s, for summary.json's output_seconds.
   double snapshot_write_s = 0, series_write_s = 0;
+  std::int64_t reopens = 0;  // by flush_and_bound_cache, for summary.json
 
   void open_layout();
   std::vector<Series*> all_series();
+  void flush_and_bound_cache(const std::string& what);
 };
 
 // Creates (or, resumed, opens) the series datasets.
@@ -339,6 +358,36 @@ std::vector<Series*> RunWriter::Impl::all_series() {
   for (auto* list : {&energy, &wall_force, &wall_torque})
     for (Series& x : *list) out.push_back(&x);
   return out;
+}
+
+// Flushes the file (a kill -9 after it keeps everything written so far) and,
+// where the metadata cache has grown past kMetadataCacheBoundBytes, closes and
+// reopens the file. The cache never evicts (run_file_access), so it holds the
+// metadata of every object written since the file was opened: about 35 kB of
+// HDF5's accounting, and 360 kB of resident memory, per snapshot (measured on
+// small.yaml with a snapshot every 40 steps). A real-modulus drop writes
+// twelve times the softened one's snapshots, and its memory grew with them.
+// After a flush every entry is clean, so the close writes nothing more and
+// the reopened file starts with an empty cache.
+void RunWriter::Impl::flush_and_bound_cache(const std::string& what) {
+  check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush " + what);
+  std::size_t max_b = 0, min_clean_b = 0, cur_b = 0;
+  int entries = 0;
+  check(H5Fget_mdc_size(file.get(), &max_b, &min_clean_b, &cur_b, &entries), "read the metadata cache size");
+  if (cur_b <= RunWriter::kMetadataCacheBoundBytes) return;
+  std::vector<Series*> open = all_series();
+  for (Table& t : tables)
+    for (Series& c : t.columns) open.push_back(&c);
+  for (Series* x : open) x->close();
+  series_group.reset();
+  snapshots_group.reset();
+  file.reset();
+  const Handle fapl = run_file_access();
+  file = Handle(check(H5Fopen(partial.c_str(), H5F_ACC_RDWR, fapl.get()), "reopen " + partial.string()), H5Fclose);
+  for (Series* x : open) x->reopen(file.get());
+  series_group = Handle(check(H5Gopen2(file.get(), "series", H5P_DEFAULT), "open group series"), H5Gclose);
+  snapshots_group = Handle(check(H5Gopen2(file.get(), "snapshots", H5P_DEFAULT), "open group snapshots"), H5Gclose);
+  ++reopens;
 }
 
 namespace {
@@ -561,7 +610,15 @@ void RunWriter::set_attribute(const std::string& name, const std::vector<double>
 void RunWriter::set_attribute(const std::string& name, const std::string& value) {
   attr_string(impl_->file.get(), name.c_str(), value);
 }
-void RunWriter::flush() { check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "flush"); }
+std::size_t RunWriter::metadata_cache_bytes() const {
+  std::size_t max_b = 0, min_clean_b = 0, cur_b = 0;
+  int entries = 0;
+  check(H5Fget_mdc_size(impl_->file.get(), &max_b, &min_clean_b, &cur_b, &entries), "read the metadata cache size");
+  return cur_b;
+}
+std::int64_t RunWriter::file_reopens() const { return impl_->reopens; }
+
+void RunWriter::flush() { impl_->flush_and_bound_cache(impl_->partial.string()); }
 
 void RunWriter::write_meshes(std::int64_t snapshot_group, const std::vector<MeshFrame>& meshes) {
   Impl& m = *impl_;
@@ -639,8 +696,9 @@ void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles
   if (!meshes.empty()) write_meshes(g.get(), meshes);
   attr_int64(g.get(), "step", step);
   attr_double(g.get(), "time_s", time_s);
+  g.reset();  // closed before the flush, which may reopen the file
   // A killed run keeps everything up to here.
-  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), "flush " + m.partial.string());
+  m.flush_and_bound_cache(m.partial.string());
   m.snapshots.push_back({name, step, time_s, static_cast<std::int64_t>(n)});
 }
 

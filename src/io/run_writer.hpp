@@ -67,6 +67,14 @@ public:
             const std::string& writer_state);
   // Without finish(): closes the file and leaves run.h5.partial.
   ~RunWriter();
+  // The metadata cache's size, bytes (HDF5's accounting), and how many times
+  // a flush has reopened the file to empty it: each flush past a bound does,
+  // so memory does not grow with the number of snapshots.
+  std::size_t metadata_cache_bytes() const;
+  // The bound: 2 MiB of HDF5's accounting, about 60 snapshots of small.yaml
+  // and 20 MB of resident memory.
+  static constexpr std::size_t kMetadataCacheBoundBytes = std::size_t{2} << 20;
+  std::int64_t file_reopens() const;
   // The rows and snapshots written so far (for a checkpoint; flush() first).
   void save_state(state::Writer& w) const;
   RunWriter(const RunWriter&) = delete;

@@ -173,6 +173,64 @@ TEST(RunWriter, TinyRunReadsBack) {
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
 
+// The metadata cache never evicts (so a kill -9 leaves the file as its last
+// flush did), so it would hold every snapshot's metadata: a real-modulus drop
+// (1,100 snapshots) peaked at 250 MB and small.yaml with a snapshot every 40
+// steps at 890 MB. A flush past the bound reopens the file. 600 snapshots
+// with a mesh take the cache past the bound several times (each adds about
+// 20 kB); the bound is checked after every flush, with one snapshot's
+// metadata of margin (what the flush that reopens found), and everything
+// written before and after the reopens reads back in order.
+TEST(RunWriter, MetadataCacheStaysBoundedAndReopensLoseNothing) {
+  const auto dir = test::scratch_dir() / "out";
+  constexpr std::int64_t kSnapshots = 600;
+  RunWriter::MeshFrame mesh;
+  mesh.name = "net";
+  mesh.vertices_m = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  mesh.cells = {0, 1, 1, 2};
+  mesh.nodes_per_cell = 2;
+  std::size_t largest = 0, before_first_reopen = 0;
+  {
+    RunWriter w(dir, scene(), info());
+    const int table = w.add_table("sensors", {{"time_s"}, {"phase", 0, true}});
+    for (std::int64_t k = 0; k < kSnapshots; ++k) {
+      w.append_series(sample(k));
+      w.append_row(table, {double(k), double(k % 3)});
+      mesh.cell_values = {{"tension_n", {double(k), -double(k)}}};
+      w.write_snapshot(k, double(k) * 1e-5, particles(double(k)), {mesh});
+      if (w.file_reopens() == 0) before_first_reopen = w.metadata_cache_bytes();
+      largest = std::max(largest, w.metadata_cache_bytes());
+    }
+    EXPECT_GE(w.file_reopens(), 3);  // several reopens, not one at the end
+    RunSummary s;
+    s.steps = kSnapshots;
+    w.finish(s);
+  }
+  // Past the bound by at most one snapshot's metadata (well under 10 %).
+  EXPECT_LE(largest, RunWriter::kMetadataCacheBoundBytes + RunWriter::kMetadataCacheBoundBytes / 10);
+  EXPECT_GT(before_first_reopen, 0u);
+  const hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  std::vector<hsize_t> dims;
+  const auto steps = read_doubles(f, "/series/step", &dims);
+  ASSERT_EQ(dims, (std::vector<hsize_t>{kSnapshots}));
+  for (std::int64_t k = 0; k < kSnapshots; ++k) ASSERT_EQ(steps[std::size_t(k)], double(k));
+  const auto table_t = read_doubles(f, "/sensors/time_s");
+  ASSERT_EQ(table_t.size(), std::size_t(kSnapshots));
+  EXPECT_EQ(table_t.back(), double(kSnapshots - 1));
+  EXPECT_EQ(read_doubles(f, "/sensors/phase").back(), double((kSnapshots - 1) % 3));
+  for (std::int64_t k : {std::int64_t{0}, kSnapshots / 2, kSnapshots - 1}) {
+    char path[64];
+    std::snprintf(path, sizeof path, "/snapshots/%07lld/meshes/net/tension_n", static_cast<long long>(k));
+    EXPECT_EQ(read_doubles(f, path), (std::vector<double>{double(k), -double(k)})) << path;
+    std::snprintf(path, sizeof path, "/snapshots/%07lld/velocity_mps", static_cast<long long>(k));
+    EXPECT_EQ(read_doubles(f, path)[0], 10.0 + double(k)) << path;
+  }
+  H5Fclose(f);
+  const auto j = nlohmann::json::parse(test::read_file(dir / "summary.json"));
+  EXPECT_EQ(j["snapshots"], kSnapshots);
+}
+
 TEST(RunWriter, WithoutFinishLeavesThePartialFileReadable) {
   const auto dir = test::scratch_dir();
   {
