@@ -242,36 +242,57 @@ bool Simulation::needs_rebuild() {
   return !frames_pass(maps, rest);
 }
 
+namespace {
+// One frame's test over all particles: the largest d_i^2 - h_i^2 (> 0: a
+// particle left its skin) and, with meshes, the smallest margin 2 h_i - d_i
+// left for the mesh's motion (d_i: the particle's displacement since the
+// last build, measured in the frame). One frame a loop, with the map's
+// numbers and the arrays in locals: the compiler keeps the reductions in
+// registers (a loop over the frames inside re-read them from memory every
+// particle). Max and min are order-independent: the same at any thread count.
+struct SkinExcess {
+  double over = -1e300, margin = 1e300;
+};
+template <bool kMesh>
+SkinExcess skin_excess(k::Vec3 from, k::Vec3 to, const double* rot, const double* __restrict xr, const double* __restrict yr,
+                       const double* __restrict zr, const double* __restrict x, const double* __restrict y,
+                       const double* __restrict z, const double* __restrict h, std::size_t n, bool parallel) {
+  const double fx = from.x, fy = from.y, fz = from.z, tx = to.x, ty = to.y, tz = to.z;
+  const double r0 = rot[0], r1 = rot[1], r2 = rot[2], r3 = rot[3], r4 = rot[4], r5 = rot[5], r6 = rot[6], r7 = rot[7],
+               r8 = rot[8];
+  double over = -1e300, margin = 1e300;
+#pragma omp parallel for schedule(static) reduction(max : over) reduction(min : margin) if (parallel)
+  for (std::size_t i = 0; i < n; ++i) {
+    // FrameMap::apply, written out: the same operations in the same order.
+    const double px = xr[i] - fx, py = yr[i] - fy, pz = zr[i] - fz;
+    const double ex = tx + (r0 * px + r1 * py + r2 * pz), ey = ty + (r3 * px + r4 * py + r5 * pz),
+                 ez = tz + (r6 * px + r7 * py + r8 * pz);
+    const double dx = x[i] - ex, dy = y[i] - ey, dz = z[i] - ez;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    over = std::max(over, d2 - h[i] * h[i]);
+    if constexpr (kMesh) margin = std::min(margin, 2.0 * h[i] - std::sqrt(d2));
+  }
+  return {over, margin};
+}
+}  // namespace
+
 // Whether the list is still valid measured in one of the frames in `use`
 // (that frame becomes the hint).
 bool Simulation::frames_pass(const FrameMap* maps, const bool* use) {
   const std::size_t n = parts_.size();
   const int nf = static_cast<int>(frame_wall_.size());
-  // Per frame: the largest d_i^2 - h_i^2 (> 0: a particle left its skin) and,
-  // with meshes, the smallest margin 2 h_i - d_i left for the mesh's motion.
-  // Max and min are order-independent: safe across threads.
-  double over[kMaxFrames], margin[kMaxFrames];
-  for (std::size_t f = 0; f < kMaxFrames; ++f) { over[f] = -1e300; margin[f] = 1e300; }
-  const bool mesh = any_mesh_;
-#pragma omp parallel for schedule(static) reduction(max : over[:kMaxFrames]) reduction(min : margin[:kMaxFrames]) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double h = half_skin_m_[i];
-    for (int f = 0; f < nf; ++f) {
-      if (!use[f]) continue;
-      const k::Vec3 e = maps[f].apply({xref_[i], yref_[i], zref_[i]});
-      const double dx = parts_.x_m[i] - e.x, dy = parts_.y_m[i] - e.y, dz = parts_.z_m[i] - e.z;
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      over[f] = std::max(over[f], d2 - h * h);
-      if (mesh) margin[f] = std::min(margin[f], 2.0 * h - std::sqrt(d2));
-    }
-  }
+  const bool mesh = any_mesh_, parallel = n >= kParallelMin;
   for (int f = 0; f < nf; ++f) {
-    if (!use[f] || over[f] > 0.0) continue;
+    if (!use[f]) continue;
+    const auto test = mesh ? skin_excess<true> : skin_excess<false>;
+    const SkinExcess e = test(maps[f].from, maps[f].to, maps[f].rot, xref_.data(), yref_.data(), zref_.data(), parts_.x_m.data(),
+                              parts_.y_m.data(), parts_.z_m.data(), half_skin_m_.data(), n, parallel);
+    if (e.over > 0.0) continue;
     particles_within_skins_ = true;
     bool mesh_ok = true;
     for (std::size_t wi = 0; wi < walls_.size() && mesh_ok; ++wi)
       if (walls_[wi].kind == WallKind::mesh &&
-          mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > margin[f])
+          mesh_displacement_m(wi, static_cast<std::size_t>(f), maps[f]) > e.margin)
         mesh_ok = false;
     if (mesh_ok) {
       frame_hint_ = f;
@@ -648,7 +669,21 @@ void Simulation::set_mesh_nodes(std::size_t wall, const std::vector<k::Vec3>& po
 std::string Simulation::instability() const {
   const Particles& q = parts_;
   const double bound2 = speed_bound_mps_ * speed_bound_mps_;
-  for (std::size_t i = 0; i < q.size(); ++i) {
+  const std::size_t n = q.size();
+  // Run every step: a parallel scan first (about 2 % of a full-scale step when
+  // it was serial), and the serial one below, which names the first particle
+  // at fault, only when it found one.
+  double v2_max = 0.0;
+  int broken = 0;
+#pragma omp parallel for schedule(static) reduction(max : v2_max) reduction(| : broken) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v2 = q.vx_mps[i] * q.vx_mps[i] + q.vy_mps[i] * q.vy_mps[i] + q.vz_mps[i] * q.vz_mps[i];
+    const double w2 = q.wx_radps[i] * q.wx_radps[i] + q.wy_radps[i] * q.wy_radps[i] + q.wz_radps[i] * q.wz_radps[i];
+    broken |= !(std::isfinite(q.x_m[i]) && std::isfinite(q.y_m[i]) && std::isfinite(q.z_m[i]) && std::isfinite(v2) &&
+                std::isfinite(w2));
+    v2_max = std::max(v2_max, v2);
+  }
+  for (std::size_t i = 0; (broken || v2_max > bound2) && i < n; ++i) {
     const double v2 = q.vx_mps[i] * q.vx_mps[i] + q.vy_mps[i] * q.vy_mps[i] + q.vz_mps[i] * q.vz_mps[i];
     const double w2 = q.wx_radps[i] * q.wx_radps[i] + q.wy_radps[i] * q.wy_radps[i] + q.wz_radps[i] * q.wz_radps[i];
     const bool finite = std::isfinite(q.x_m[i]) && std::isfinite(q.y_m[i]) && std::isfinite(q.z_m[i]) &&

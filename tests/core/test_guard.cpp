@@ -51,6 +51,32 @@ TEST(Guard, NamesAParticleWhoseStateIsNotFinite) {
   }
 }
 
+// Enough particles for the parallel scan (Simulation::kParallelMinParticles),
+// two of them at fault: the guard names the first in the particles' order,
+// as the serial scan did, whichever thread found which.
+TEST(Guard, TheParallelScanNamesTheFirstParticleAtFault) {
+  const MaterialConfig m = testing::material(0.6, 0.4, 1e7);
+  const std::size_t n = 2 * Simulation::kParallelMinParticles;
+  std::vector<testing::SphereInit> s(n);
+  for (std::size_t i = 0; i < n; ++i) s[i] = {{0.05 * double(i % 64), 0.05 * double(i / 64), 0}, {}, {}, 0.01};
+  SimulationParams sp;
+  sp.step_s = 1e-5;
+  sp.skin_m = 0.003;
+  for (int order = 0; order < 2; ++order) {
+    Simulation sim(testing::make_particles(s, 900.0), {}, MaterialTable({m}, ContactConfig{}), sp);
+    ASSERT_EQ(sim.instability(), "");
+    Particles& p = sim.mutable_particles();
+    const std::size_t early = n / 4, late = 3 * n / 4;  // in the two threads' halves
+    // order 0: too fast first, not finite later; order 1: the other way round.
+    p.vx_mps[order == 0 ? early : late] = 2.0 * sim.speed_bound_mps();
+    p.y_m[order == 0 ? late : early] = std::numeric_limits<double>::quiet_NaN();
+    const std::string what = sim.instability();
+    const std::string first = "particle id " + std::to_string(p.id[early]);
+    EXPECT_EQ(what.rfind(first, 0), 0u) << what;
+    EXPECT_NE(what.find(order == 0 ? "moves at" : "is not finite"), std::string::npos) << what;
+  }
+}
+
 // Two spheres of radius r = 6.35 mm placed overlapping by a fraction of r:
 // the guard is quiet at 90 % and names the overlap at 110 % (its bound is a
 // whole radius).
