@@ -414,6 +414,11 @@ DropRunResult DropRun::execute() {
                                 {"mass_kg", cfg_.rig.chassis_mass_kg},
                                 {"damping_ns_per_m", cfg_.rig.chassis_damping_ns_per_m},
                                 {"max_abs_displacement_since_release_m", drop.rig().chassis_max_abs_displacement_m()}};
+  // Where the motor's reaction goes and its torque limit (docs/rig.md): the
+  // ingredients that the summary alone should tell apart.
+  sum.extra["rig_motor"] = {
+      {"reaction", cfg_.rig.motor_reaction == rig::MotorReaction::ground ? "ground" : "arm"},
+      {"max_torque_nm", cfg_.rig.motor_max_torque_nm}};
   sum.extra["mode"] = io::to_string(cfg_.drop.mode);
   sum.extra["gravity_mps2"] = cfg_.gravity_magnitude_mps2();  // |g|, m/s^2
   if (cfg_.drop.mode == wheel::TestMode::spin) sum.extra["charge"] =

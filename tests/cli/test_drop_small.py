@@ -46,6 +46,8 @@ def test_outputs_and_summary(drop):
     assert 0 < s["release_time_s"] < s["impact_time_s"]
     assert abs(s["simulated_seconds"] - s["impact_time_s"] - 2.2) <= s["time_step_s"] * 1.0001
     assert "identified (pia)" in stdout
+    # The rig's motor as configured (small.yaml: a hub motor on the arm).
+    assert s["rig_motor"] == {"reaction": "arm", "max_torque_nm": 500.0}
 
 
 def test_stage_times_cover_every_step(drop):

@@ -8,7 +8,8 @@ Alternates, REPS times: the drum benchmark (`pfwheel bench` on the peers'
 spun drum, 3,000 steps) and one whole drop test (`pfwheel run CONFIG`), both
 on THREADS threads, and prints the medians of their particle-steps/s, the
 ratio of medians (issue 13's target: the full-scale drop at >= 70 % of the
-drum) and the drop's wall time and stage split. A report, not a pass/fail:
+drum), the drop's wall time and stage split, and each drop's peak resident
+memory (its own, from wait4; the target: under 200 MB for the full wheel). A report, not a pass/fail:
 speed is never asserted in tests (the machine is noisy); it exits non-zero
 only when a run fails. ctest runs it under the label `long` on the reduced
 wheel (configs/rdt/small.yaml).
@@ -24,6 +25,17 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def run_measured(cmd, **kw):
+    """Runs cmd; returns (exit code, stdout, stderr, its peak resident memory in MB)."""
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        p = subprocess.Popen(cmd, stdout=out, stderr=err, **kw)
+        _, status, usage = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        return p.returncode, out.read().decode(), err.read().decode(), usage.ru_maxrss / 1024.0  # kB on Linux
 
 
 def main():
@@ -50,7 +62,7 @@ def main():
         with gzip.open(data, "rb") as src, open(os.path.join(work, "spun_clean.data"), "wb") as dst:
             shutil.copyfileobj(src, dst)
         shutil.copy(os.path.join(ROOT, "tests", "perf", "drum_benchmark_spun.yaml"), work)
-        drum, drop, walls, splits = [], [], [], []
+        drum, drop, walls, splits, rss = [], [], [], [], []
         for rep in range(a.reps):
             r = subprocess.run([a.pfwheel, "bench", "drum_benchmark_spun.yaml", "--settle-steps", "0", "--steps",
                                 "3000", "--threads", str(a.threads), "--json"],
@@ -59,28 +71,31 @@ def main():
                 sys.exit(f"drop_vs_drum: drum bench failed: {r.stderr}")
             drum.append(json.loads(r.stdout)["particle_steps_per_s"])
             out = os.path.join(work, f"drop_{rep}")
-            r = subprocess.run([a.pfwheel, "run", a.config, "--out", out, "--threads", str(a.threads), "--quiet"],
-                               env=env, capture_output=True, text=True)
-            if r.returncode != 0:
-                sys.exit(f"drop_vs_drum: drop test failed (exit {r.returncode}): {r.stderr}")
+            code, _, err, peak_mb = run_measured(
+                [a.pfwheel, "run", a.config, "--out", out, "--threads", str(a.threads), "--quiet"], env=env)
+            if code != 0:
+                sys.exit(f"drop_vs_drum: drop test failed (exit {code}): {err}")
+            rss.append(peak_mb)
             s = json.load(open(os.path.join(out, "summary.json")))
             drop.append(s["particle_steps_per_s"])
             walls.append(s["wall_seconds"])
             splits.append(s["stage_seconds_by_phase"]["all"])
             print(f"  repeat {rep + 1}: drum {drum[-1]:.3g}, drop {drop[-1]:.3g} particle-steps/s "
-                  f"({walls[-1]:.1f} s wall)", file=sys.stderr)
+                  f"({walls[-1]:.1f} s wall, peak {rss[-1]:.0f} MB)", file=sys.stderr)
         med = statistics.median
         report = {"config": a.config, "threads": a.threads, "reps": a.reps,
                   "drum_particle_steps_per_s": drum, "drop_particle_steps_per_s": drop, "drop_wall_seconds": walls,
                   "drum_median": med(drum), "drop_median": med(drop), "ratio_of_medians": med(drop) / med(drum),
                   "drop_wall_seconds_median": med(walls),
-                  "drop_stage_seconds_last": splits[-1]}
+                  "drop_stage_seconds_last": splits[-1],
+                  "drop_peak_rss_mb": rss, "drop_peak_rss_mb_max": max(rss)}
         if a.json:
             print(json.dumps(report))
         else:
             print(f"drum {report['drum_median']:.3g}, drop {report['drop_median']:.3g} particle-steps/s (medians of "
                   f"{a.reps}): drop / drum {report['ratio_of_medians']:.2f} (target 0.70 at full scale); drop wall "
-                  f"{report['drop_wall_seconds_median']:.1f} s")
+                  f"{report['drop_wall_seconds_median']:.1f} s, peak memory {report['drop_peak_rss_mb_max']:.0f} MB "
+                  f"(target under 200 MB)")
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
