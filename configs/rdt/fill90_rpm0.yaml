@@ -66,5 +66,5 @@ wheel_test:
 neighbour:
   skin_m: 0                     # 0: a quarter of the sphere diameter
 output:
-  series_every_steps: 100
-  snapshot_every_steps: 4000
+  series_every_s: 0.005         # about every 100 steps at the softened modulus
+  snapshot_every_s: 0.2         # 8 times as often in the first 0.25 s after impact

@@ -127,6 +127,12 @@ struct TimeConfig {
 struct OutputConfig {
   std::int64_t series_every_steps = 100;     // energies, contact count, wall loads
   std::int64_t snapshot_every_steps = 2000;  // particle states (0: first and last only)
+  // The same cadences in simulated time, s (0: counted in steps, above). A
+  // cadence in time keeps a run's files the same when its step changes: the
+  // real modulus takes 12 times as many steps, and so 12 times as many
+  // snapshots counted in steps. A config gives one of each pair.
+  double series_every_s = 0.0;
+  double snapshot_every_s = 0.0;
   // A checkpoint (OUT/checkpoint.pfwstate, `pfwheel run --resume OUT`) every
   // this much simulated time, s, and at SIGINT/SIGTERM; 0: at the signals only.
   double checkpoint_every_s = 0.25;

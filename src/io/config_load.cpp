@@ -267,6 +267,15 @@ struct SceneSchema {
                    "energies, contacts and wall loads every this many steps")
         .integer("snapshot_every_steps", &OutputConfig::snapshot_every_steps, Need::optional, std::int64_t{0},
                  "particle states every this many steps; 0: first and last only")
+        .number("series_every_s", &OutputConfig::series_every_s, Need::optional, ge(0),
+                "energies, contacts and wall loads every this much simulated time, s, whatever the step; 0: every "
+                "series_every_steps steps (give one of the two; a --set of either replaces the file's)")
+        .number("snapshot_every_s", &OutputConfig::snapshot_every_s, Need::optional, ge(0),
+                "particle states every this much simulated time, s, whatever the step (a drop test writes them 8 "
+                "times as often in the first 0.25 s after the impact, as it does counted in steps); 0: every "
+                "snapshot_every_steps steps (give one of the two; a --set of either replaces the file's)")
+        .exclusive("series_every_s", "series_every_steps")
+        .exclusive("snapshot_every_s", "snapshot_every_steps")
         .number("checkpoint_every_s", &OutputConfig::checkpoint_every_s, Need::optional, ge(0),
                 "a checkpoint (OUT/checkpoint.pfwstate, for `pfwheel run --resume OUT`) every this much simulated "
                 "time, s, and at SIGINT/SIGTERM; 0: at the signals only")
@@ -580,6 +589,7 @@ void apply_override(YAML::Node& root, const std::string& text, schema::Context& 
     if (!k->child && !last) throw InputError(ctx.file, where, "", "'" + here + "' has no keys below it");
     if (!cur.IsMap()) cur = YAML::Node(YAML::NodeType::Map);  // only reached for a null/absent section
     if (last && s.index < 0) {
+      if (!k->same_setting_as.empty()) cur.remove(k->same_setting_as);  // the override replaces the file's setting
       cur[s.key] = YAML::Load(value_text);
       ctx.overridden.insert(here);
       return;

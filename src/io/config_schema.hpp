@@ -92,6 +92,9 @@ struct KeyInfo {
   // limit a key to some of its values, and require it for some.
   std::vector<std::string> only_when;
   std::vector<std::string> required_when;
+  // The key that gives the same setting in other units (Section::exclusive):
+  // a --set of this key removes that one from the config.
+  std::string same_setting_as;
 };
 
 inline KeyInfo make_key(std::string key, std::string type, bool required, std::string default_text,
@@ -293,6 +296,16 @@ public:
     return *this;
   }
 
+  // Two keys that give one setting in other units (a cadence in simulated
+  // time and in steps): a section gives one of them; a --set of either
+  // replaces the file's (KeyInfo::same_setting_as).
+  Section& exclusive(const std::string& key, const std::string& other) {
+    keys_[index_of(key)].same_setting_as = other;
+    keys_[index_of(other)].same_setting_as = key;
+    exclusive_.emplace_back(key, other);
+    return *this;
+  }
+
   // A key that no longer exists: a config that still gives it is refused
   // with `why` (what replaces it), not as an unknown key.
   Section& retired(std::string key, std::string why) {
@@ -310,6 +323,15 @@ public:
       if (find(key) == nullptr)
         ctx.fail(child_path(path, key), "", "unknown key (allowed: " + join(key_names(), ", ") + ")");
       given.emplace(key, value);
+    }
+    // One setting in two units: one of the two keys (a --set of either has
+    // removed the other from the tree).
+    for (const auto& [key, other] : exclusive_) {
+      const auto a = given.find(key), b = given.find(other);
+      if (a != given.end() && b != given.end())
+        ctx.fail(child_path(path, other), show(b->second),
+                 "cannot be given beside " + child_path(path, key) + " = " + show(a->second) +
+                     " (the same setting in other units): give one of the two");
     }
     // The discriminator first: it decides which of the other keys apply.
     std::string disc;
@@ -363,6 +385,7 @@ private:
   std::vector<Reader> readers_;
   std::vector<Check> checks_;
   std::vector<std::pair<std::string, std::string>> retired_;
+  std::vector<std::pair<std::string, std::string>> exclusive_;
 };
 
 // The key reference as Markdown: one table per section, in table order.

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -42,22 +44,37 @@ double wall_clock_s() {
 }
 
 Progress::Progress(double end_time_s, bool quiet)
-    : end_time_s_(end_time_s), active_(!quiet && isatty(STDOUT_FILENO)), start_wall_s_(wall_clock_s()) {}
+    : end_time_s_(end_time_s),
+      terminal_(!quiet && isatty(STDOUT_FILENO)),
+      log_(!quiet && !terminal_),
+      log_every_s_(kLogEveryS),
+      start_wall_s_(wall_clock_s()),
+      last_draw_s_(start_wall_s_) {
+  if (const char* e = std::getenv("PFWHEEL_PROGRESS_EVERY_S")) {
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    if (end != e && *end == '\0' && v > 0.0 && std::isfinite(v)) log_every_s_ = v;  // else the default
+  }
+}
 
 void Progress::update(double time_s, std::int64_t steps_done) {
-  if (!active_) return;
+  if (!terminal_ && !log_) return;
   const double now = wall_clock_s();
-  if (now - last_draw_s_ < 0.5) return;  // redraw twice a second at most
+  if (now - last_draw_s_ < (terminal_ ? 0.5 : log_every_s_)) return;  // a terminal: twice a second at most
   last_draw_s_ = now;
   const double elapsed = now - start_wall_s_;
   const double rate = elapsed > 0 ? static_cast<double>(steps_done) / elapsed : 0.0;
   const double eta = time_s > 0 ? elapsed * (end_time_s_ - time_s) / time_s : 0.0;
-  std::printf("\r  t = %.4f / %.4f s simulated | %.0f steps/s | ETA %.0f s   ", time_s, end_time_s_, rate, eta);
+  if (terminal_)
+    std::printf("\r  t = %.4f / %.4f s simulated | %.0f steps/s | ETA %.0f s   ", time_s, end_time_s_, rate, eta);
+  else
+    std::printf("  t = %.4f / %.4f s simulated, %lld steps, %.0f s wall, %.0f steps/s, ETA %.0f s\n", time_s,
+                end_time_s_, static_cast<long long>(steps_done), elapsed, rate, eta);
   std::fflush(stdout);
 }
 
 void Progress::finish() {
-  if (active_) { std::printf("\n"); std::fflush(stdout); }
+  if (terminal_) { std::printf("\n"); std::fflush(stdout); }
 }
 
 io::RunInfo run_info(const Simulation& sim, double rayleigh_time_s, int threads, const std::string& command_line,

@@ -31,15 +31,21 @@ double peak_rss_mb();
 double wall_clock_s();
 
 // A one-line progress display (simulated time, steps/s, ETA), redrawn in
-// place; silent when stdout is not a terminal or when quiet.
+// place on a terminal; where stdout is not one (nohup, a batch job's log, a
+// sweep task's log.txt) a line every kLogEveryS of wall time instead, so a
+// long run's log shows how far it is (the environment's
+// PFWHEEL_PROGRESS_EVERY_S, s, sets another interval); nothing when quiet.
+// stderr is left to errors (a sweep reports a failed task by stderr's last line).
 class Progress {
 public:
+  static constexpr double kLogEveryS = 60.0;
   Progress(double end_time_s, bool quiet);
   void update(double time_s, std::int64_t steps_done);
   void finish();
 private:
   double end_time_s_;
-  bool active_;
+  bool terminal_, log_;
+  double log_every_s_;
   double start_wall_s_;
   double last_draw_s_ = -1.0;
 };

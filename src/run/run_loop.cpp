@@ -80,8 +80,15 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
   Progress progress(run.end_time_s(), quiet);
   LoopOutcome out;
   const double t0 = wall_clock_s();
+  // Each cadence counted in steps or, where its _s key is given, in simulated
+  // time: then a row is due when the step crosses a multiple of the period
+  // (stateless, so a resumed run writes the rows the uninterrupted one does).
   const std::int64_t series_every = output.series_every_steps;
   const std::int64_t snapshot_every = output.snapshot_every_steps;  // 0: first and last only
+  const double series_every_s = output.series_every_s, snapshot_every_s = output.snapshot_every_s;
+  const auto crossed = [](double before_s, double after_s, double period_s) {
+    return std::floor(after_s / period_s + 1e-9) > std::floor(before_s / period_s + 1e-9);
+  };
   const bool checkpoints = !plan.file.empty();
   const double every_s = plan.every_s;
   LoopState loop;
@@ -109,6 +116,7 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
         if (checkpoints) save();  // before the closing rows: the resumed run writes its own
         break;
       }
+      const double before_s = run.time_s();
       run.step();
       const std::int64_t s = run.steps_done();
       // Every step (an O(N) scan, about 1 % of a step): the step it names is
@@ -117,7 +125,7 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
         out.status = unstable_status(run, what, plan, loop);
         break;
       }
-      if (s % series_every == 0) {
+      if (series_every_s > 0.0 ? crossed(before_s, run.time_s(), series_every_s) : s % series_every == 0) {
         run.write_series(writer);
         loop.last_series = s;
         if (std::string what = run.energy_growth(); !what.empty()) {
@@ -126,8 +134,12 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
         }
       }
       // The last snapshot is written once, after the loop.
-      const std::int64_t every = run.dense_snapshots() ? std::max<std::int64_t>(1, snapshot_every / 8) : snapshot_every;
-      if (snapshot_every > 0 && s % every == 0 && !run.finished()) {
+      const bool dense = run.dense_snapshots();
+      const bool snapshot_due =
+          snapshot_every_s > 0.0
+              ? crossed(before_s, run.time_s(), dense ? snapshot_every_s / 8.0 : snapshot_every_s)
+              : snapshot_every > 0 && s % (dense ? std::max<std::int64_t>(1, snapshot_every / 8) : snapshot_every) == 0;
+      if (snapshot_due && !run.finished()) {
         run.write_snapshot(writer);
         loop.last_snapshot = s;
       }

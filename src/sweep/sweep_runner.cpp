@@ -164,7 +164,8 @@ Launched launch(const io::SweepSpec& spec, const SweepOptions& opt, const io::Sw
     for (const std::string& o : t.overrides) args.insert(args.end(), {"--set", o});
     args.insert(args.end(), {"--out", dir.string()});
   }
-  args.insert(args.end(), {"--threads", std::to_string(threads), "--quiet"});
+  // Not --quiet: the run's progress, a line a minute, goes to its log.txt.
+  args.insert(args.end(), {"--threads", std::to_string(threads)});
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -26,11 +26,13 @@ CHECKPOINT = "checkpoint.pfwstate"
 
 # A short drop of the reduced wheel (about 5 s on 2 cores): a 30 % fill, the
 # hold cut to one revolution, a 1 cm drop and 2.4 s after impact (a full
-# identification window and its impact detection), a checkpoint every 0.05 s simulated.
+# identification window and its impact detection), a checkpoint every 0.05 s
+# simulated, and the outputs' cadences in simulated time (the drum's below
+# count steps): a resumed run must write the rows the whole one does.
 SHORT_DROP = ["--set", "fill.fill_pct=30", "--set", "wheel_test.spin_min_s=0.05",
               "--set", "wheel_test.spin_max_s=0.1", "--set", "wheel_test.drop_height_m=0.01",
               "--set", "wheel_test.after_impact_s=2.4", "--set", "output.checkpoint_every_s=0.05",
-              "--set", "output.snapshot_every_steps=500"]
+              "--set", "output.snapshot_every_s=0.03", "--set", "output.series_every_s=0.003"]
 SHORT_DRUM = ["--set", "time.duration_s=0.3", "--set", "output.checkpoint_every_s=0.02",
               "--set", "output.snapshot_every_steps=400", "--set", "output.series_every_steps=10"]
 

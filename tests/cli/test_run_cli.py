@@ -30,6 +30,75 @@ def last_snapshot(path):
         return g["id"][:], g["position_m"][:], g["velocity_mps"][:]
 
 
+def test_cadences_in_simulated_time_write_the_same_rows_at_two_steps(tmp_path):
+    # output.series_every_s and snapshot_every_s: a row at the first step that
+    # reaches each multiple of the period, so the count is the same at any
+    # step (counted in steps, the half step would write twice as many).
+    series_s, snapshot_s, duration_s = 0.001, 0.005, 0.02
+    counts = []
+    for fraction in (0.1, 0.05):
+        out = tmp_path / f"fraction_{fraction}"
+        r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", "2",
+                 "--set", f"time.duration_s={duration_s}", "--set", f"time.rayleigh_fraction={fraction}",
+                 "--set", f"output.series_every_s={series_s}", "--set", f"output.snapshot_every_s={snapshot_s}"])
+        assert r.returncode == 0, r.stderr
+        s = json.loads((out / "summary.json").read_text())
+        dt = s["time_step_s"]
+        with h5py.File(out / "run.h5") as f:
+            t = f["series/time_s"][:]
+            snaps = np.array([f["snapshots"][k].attrs["time_s"] for k in sorted(f["snapshots"])])
+        for rows, period in ((t, series_s), (snaps, snapshot_s)):
+            assert rows[0] == 0.0 and abs(rows[-1] - s["simulated_seconds"]) < 1e-12
+            # Each row between the first and the last: its step reached a
+            # multiple that the step before had not (the loop's own rule).
+            for ti in rows[1:-1]:
+                assert np.floor(ti / period + 1e-9) > np.floor((ti - dt) / period + 1e-9), (ti, dt, period)
+        counts.append((len(t), len(snaps)))
+    # 0, then one a period up to and including the end (its row is the
+    # closing one); the snapshot at the end is the closing snapshot.
+    assert counts == [(21, 5), (21, 5)], counts
+
+
+def test_both_cadence_keys_in_one_file_are_refused_and_a_set_of_either_replaces_the_other(tmp_path):
+    cfg = tmp_path / "both.yaml"
+    text = open(SMALL).read()
+    assert "\noutput:" in text
+    cfg.write_text(text.replace("\noutput:", "\noutput:\n  snapshot_every_s: 0.01", 1))
+    out = tmp_path / "refused"
+    r = run(["run", str(cfg), "--out", str(out), "--quiet", "--set", "time.duration_s=0.002"])
+    assert r.returncode == 2, r.stderr
+    assert str(cfg) in r.stderr and "output.snapshot_every_steps" in r.stderr
+    assert "cannot be given beside output.snapshot_every_s = 0.01" in r.stderr
+    assert not out.exists()
+    # A --set of the steps key replaces the file's time key, and the other way round.
+    # The stored config (what --resume reloads) keeps the one given by --set.
+    for key, other, value in (("snapshot_every_steps", "snapshot_every_s", "7"),
+                              ("snapshot_every_s", "snapshot_every_steps", "0.0005")):
+        out = tmp_path / key
+        r = run(["run", str(cfg), "--out", str(out), "--quiet", "--threads", "1",
+                 "--set", "time.duration_s=0.002", "--set", f"output.{key}={value}"])
+        assert r.returncode == 0, r.stderr
+        with h5py.File(out / "run.h5") as f:
+            text = f.attrs["config_text"]
+            text = text.decode() if isinstance(text, bytes) else str(text)
+        text = text.split("# --- original text")[0]  # the effective config, not the file quoted after it
+        assert f"{key}: {value}" in text and f"{other}:" not in text, text
+
+
+def test_a_run_whose_stdout_is_not_a_terminal_prints_a_progress_line_now_and_then(tmp_path):
+    # Every minute by default; PFWHEEL_PROGRESS_EVERY_S shortens it here.
+    args = ["run", SMALL, "--threads", "1", "--set", "time.duration_s=0.05"]
+    env = dict(ENV, PFWHEEL_PROGRESS_EVERY_S="0.01")
+    r = subprocess.run([PFWHEEL] + args + ["--out", str(tmp_path / "a")], capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    lines = [l for l in r.stdout.splitlines() if l.startswith("  t = ")]
+    assert lines and all("/ 0.0500 s simulated" in l and "steps/s" in l and "ETA" in l for l in lines), r.stdout
+    assert "t = " not in r.stderr  # stderr is for errors
+    r = subprocess.run([PFWHEEL] + args + ["--out", str(tmp_path / "b"), "--quiet"], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode == 0 and r.stdout == "", r.stdout
+
+
 def test_run_writes_the_documented_outputs(tmp_path):
     out = tmp_path / "run"
     r = run(["run", SMALL, "--out", str(out), "--quiet", "--threads", "2",
