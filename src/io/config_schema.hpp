@@ -21,6 +21,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -300,6 +301,8 @@ public:
   // time and in steps): a section gives one of them; a --set of either
   // replaces the file's (KeyInfo::same_setting_as).
   Section& exclusive(const std::string& key, const std::string& other) {
+    if (index_of(key) == keys_.size() || index_of(other) == keys_.size())
+      throw std::logic_error("Section::exclusive: " + key + " and " + other + " must both be keys of the section");
     keys_[index_of(key)].same_setting_as = other;
     keys_[index_of(other)].same_setting_as = key;
     exclusive_.emplace_back(key, other);
