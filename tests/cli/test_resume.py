@@ -26,13 +26,15 @@ CHECKPOINT = "checkpoint.pfwstate"
 
 # A short drop of the reduced wheel (about 5 s on 2 cores): a 30 % fill, the
 # hold cut to one revolution, a 1 cm drop and 2.4 s after impact (a full
-# identification window and its impact detection), a checkpoint every 0.05 s
-# simulated, and the outputs' cadences in simulated time (the drum's below
-# count steps): a resumed run must write the rows the whole one does.
+# identification window and its impact detection), a checkpoint every 0.05 s simulated.
 SHORT_DROP = ["--set", "fill.fill_pct=30", "--set", "wheel_test.spin_min_s=0.05",
               "--set", "wheel_test.spin_max_s=0.1", "--set", "wheel_test.drop_height_m=0.01",
               "--set", "wheel_test.after_impact_s=2.4", "--set", "output.checkpoint_every_s=0.05",
-              "--set", "output.snapshot_every_s=0.03", "--set", "output.series_every_s=0.003"]
+              "--set", "output.snapshot_every_steps=500"]
+# The same with the outputs' cadences in simulated time (about the same
+# rates): a resumed run must write the rows the whole one does.
+SHORT_DROP_IN_TIME = SHORT_DROP[:-2] + ["--set", "output.snapshot_every_s=0.03",
+                                        "--set", "output.series_every_s=0.003"]
 SHORT_DRUM = ["--set", "time.duration_s=0.3", "--set", "output.checkpoint_every_s=0.02",
               "--set", "output.snapshot_every_steps=400", "--set", "output.series_every_steps=10"]
 
@@ -96,9 +98,20 @@ def whole_drop(tmp_path_factory):
     return out
 
 
-def test_a_drop_stopped_by_sigterm_and_resumed_equals_the_uninterrupted_run(whole_drop, tmp_path):
+@pytest.fixture(scope="module")
+def whole_drop_in_time(tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole_in_time") / "drop"
+    r = run(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP_IN_TIME)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+@pytest.mark.parametrize("cadence", ["steps", "time"])
+def test_a_drop_stopped_by_sigterm_and_resumed_equals_the_uninterrupted_run(whole_drop, whole_drop_in_time, cadence,
+                                                                            tmp_path):
+    whole_drop, args = (whole_drop, SHORT_DROP) if cadence == "steps" else (whole_drop_in_time, SHORT_DROP_IN_TIME)
     out = tmp_path / "drop"
-    p = start(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP)
+    p = start(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + args)
     wait_for(out / CHECKPOINT, 60)
     time.sleep(0.5)
     p.send_signal(signal.SIGTERM)
