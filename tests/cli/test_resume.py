@@ -90,20 +90,21 @@ def wait_for(path, timeout_s):
     assert path.exists(), f"no {path} after {timeout_s} s"
 
 
-@pytest.fixture(scope="module")
-def whole_drop(tmp_path_factory):
-    out = tmp_path_factory.mktemp("whole") / "drop"
-    r = run(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP)
+def uninterrupted_drop(tmp_path_factory, name, args):
+    out = tmp_path_factory.mktemp(name) / "drop"
+    r = run(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + args)
     assert r.returncode == 0, r.stderr
     return out
+
+
+@pytest.fixture(scope="module")
+def whole_drop(tmp_path_factory):
+    return uninterrupted_drop(tmp_path_factory, "whole", SHORT_DROP)
 
 
 @pytest.fixture(scope="module")
 def whole_drop_in_time(tmp_path_factory):
-    out = tmp_path_factory.mktemp("whole_in_time") / "drop"
-    r = run(["run", DROP, "--out", str(out), "--quiet", "--threads", "2"] + SHORT_DROP_IN_TIME)
-    assert r.returncode == 0, r.stderr
-    return out
+    return uninterrupted_drop(tmp_path_factory, "whole_in_time", SHORT_DROP_IN_TIME)
 
 
 @pytest.mark.parametrize("cadence", ["steps", "time"])
