@@ -670,9 +670,9 @@ std::string Simulation::instability() const {
   const Particles& q = parts_;
   const double bound2 = speed_bound_mps_ * speed_bound_mps_;
   const std::size_t n = q.size();
-  // Run every step: a parallel scan first (about 2 % of a full-scale step when
-  // it was serial), and the serial one below, which names the first particle
-  // at fault, only when it found one.
+  // Run every step: a parallel scan first (serial, it was about 1 % of a
+  // real-modulus run's perf samples), and the serial one below, which names
+  // the first particle at fault, only when it found one.
   double v2_max = 0.0;
   int broken = 0;
 #pragma omp parallel for schedule(static) reduction(max : v2_max) reduction(| : broken) if (n >= kParallelMin)

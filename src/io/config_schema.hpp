@@ -305,7 +305,6 @@ public:
       throw std::logic_error("Section::exclusive: " + key + " and " + other + " must both be keys of the section");
     keys_[index_of(key)].same_setting_as = other;
     keys_[index_of(other)].same_setting_as = key;
-    exclusive_.emplace_back(key, other);
     return *this;
   }
 
@@ -329,11 +328,12 @@ public:
     }
     // One setting in two units: one of the two keys (a --set of either has
     // removed the other from the tree).
-    for (const auto& [key, other] : exclusive_) {
-      const auto a = given.find(key), b = given.find(other);
+    for (const KeyInfo& k : keys_) {
+      if (k.same_setting_as.empty() || index_of(k.key) > index_of(k.same_setting_as)) continue;  // each pair once
+      const auto a = given.find(k.same_setting_as), b = given.find(k.key);
       if (a != given.end() && b != given.end())
-        ctx.fail(child_path(path, other), show(b->second),
-                 "cannot be given beside " + child_path(path, key) + " = " + show(a->second) +
+        ctx.fail(child_path(path, k.key), show(b->second),
+                 "cannot be given beside " + child_path(path, k.same_setting_as) + " = " + show(a->second) +
                      " (the same setting in other units): give one of the two");
     }
     // The discriminator first: it decides which of the other keys apply.
@@ -388,7 +388,6 @@ private:
   std::vector<Reader> readers_;
   std::vector<Check> checks_;
   std::vector<std::pair<std::string, std::string>> retired_;
-  std::vector<std::pair<std::string, std::string>> exclusive_;
 };
 
 // The key reference as Markdown: one table per section, in table order.

@@ -53,7 +53,6 @@ static_assert(sizeof(EnergyLedger) == std::size(kEnergyFields) * sizeof(double),
 // for short runs and few enough chunks for long ones.
 constexpr hsize_t kSeriesChunkRows = 1024;
 
-
 // File access for a run's file: the metadata cache never evicts, so the
 // file's metadata reaches the disk only at a flush (every snapshot and
 // checkpoint) and whole; between flushes the file on disk stays as the last
@@ -330,6 +329,7 @@ struct RunWriter::Impl {
   void open_layout();
   std::vector<Series*> all_series();
   void flush_and_bound_cache(const std::string& what);
+  std::size_t metadata_cache_bytes() const;
 };
 
 // Creates (or, resumed, opens) the series datasets.
@@ -371,10 +371,7 @@ std::vector<Series*> RunWriter::Impl::all_series() {
 // the reopened file starts with an empty cache.
 void RunWriter::Impl::flush_and_bound_cache(const std::string& what) {
   check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush " + what);
-  std::size_t max_b = 0, min_clean_b = 0, cur_b = 0;
-  int entries = 0;
-  check(H5Fget_mdc_size(file.get(), &max_b, &min_clean_b, &cur_b, &entries), "read the metadata cache size");
-  if (cur_b <= RunWriter::kMetadataCacheBoundBytes) return;
+  if (metadata_cache_bytes() <= RunWriter::kMetadataCacheBoundBytes) return;
   std::vector<Series*> open = all_series();
   for (Table& t : tables)
     for (Series& c : t.columns) open.push_back(&c);
@@ -610,12 +607,13 @@ void RunWriter::set_attribute(const std::string& name, const std::vector<double>
 void RunWriter::set_attribute(const std::string& name, const std::string& value) {
   attr_string(impl_->file.get(), name.c_str(), value);
 }
-std::size_t RunWriter::metadata_cache_bytes() const {
+std::size_t RunWriter::Impl::metadata_cache_bytes() const {
   std::size_t max_b = 0, min_clean_b = 0, cur_b = 0;
   int entries = 0;
-  check(H5Fget_mdc_size(impl_->file.get(), &max_b, &min_clean_b, &cur_b, &entries), "read the metadata cache size");
+  check(H5Fget_mdc_size(file.get(), &max_b, &min_clean_b, &cur_b, &entries), "read the metadata cache size");
   return cur_b;
 }
+std::size_t RunWriter::metadata_cache_bytes() const { return impl_->metadata_cache_bytes(); }
 std::int64_t RunWriter::file_reopens() const { return impl_->reopens; }
 
 void RunWriter::flush() { impl_->flush_and_bound_cache(impl_->partial.string()); }

@@ -175,7 +175,7 @@ TEST(RunWriter, TinyRunReadsBack) {
 
 // The metadata cache never evicts (so a kill -9 leaves the file as its last
 // flush did), so it would hold every snapshot's metadata: a real-modulus drop
-// (1,100 snapshots) peaked at 250 MB and small.yaml with a snapshot every 40
+// (370 snapshots) peaked at 250 MB and small.yaml with a snapshot every 40
 // steps at 890 MB. A flush past the bound reopens the file. 600 snapshots
 // with a mesh take the cache past the bound several times (each adds about
 // 20 kB); the bound is checked after every flush, with one snapshot's

@@ -9,8 +9,8 @@ spun drum, 3,000 steps) and one whole drop test (`pfwheel run CONFIG`), both
 on THREADS threads, and prints the medians of their particle-steps/s, the
 ratio of medians (issue 13's target: the full-scale drop at >= 70 % of the
 drum), the drop's wall time and stage split, and each drop's peak resident
-memory (its own, from wait4; the target: under 200 MB for the full wheel). A report, not a pass/fail:
-speed is never asserted in tests (the machine is noisy); it exits non-zero
+memory (its own, from wait4; the target: under 200 MB for the full wheel).
+A report, not a pass/fail: speed is never asserted in tests (the machine is noisy); it exits non-zero
 only when a run fails. ctest runs it under the label `long` on the reduced
 wheel (configs/rdt/small.yaml).
 """
