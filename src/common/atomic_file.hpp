@@ -1,6 +1,11 @@
 #pragma once
 // Write-then-rename: an output file appears whole or not at all, so a run that
 // is killed or refused never leaves a half-written result behind.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -23,6 +28,31 @@ inline std::filesystem::path temp_path_for(const std::filesystem::path& final_pa
 // Publishes a finished temporary file under its final name.
 inline void publish(const std::filesystem::path& tmp, const std::filesystem::path& final_path) {
   std::filesystem::rename(tmp, final_path);
+}
+
+// Makes a rename in `file`'s folder durable: the folder's entry reaches the
+// disk (a crash after the rename then finds the new file under its name).
+inline void sync_folder_of(const std::filesystem::path& file) {
+  const std::filesystem::path dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  if (const int fd = ::open(dir.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// Replaces `final_path` with the finished file `tmp` so that a crash at any
+// moment leaves one or the other whole: tmp's data on disk first, then the
+// rename, then the folder's entry.
+inline void publish_durably(const std::filesystem::path& tmp, const std::filesystem::path& final_path) {
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    throw OutputError("cannot flush " + tmp.string() + " to disk: " + why);
+  }
+  ::close(fd);
+  publish(tmp, final_path);
+  sync_folder_of(final_path);
 }
 
 // Writes a whole text file atomically.

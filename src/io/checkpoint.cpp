@@ -92,12 +92,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   }
   ::close(fd);
   publish(tmp, file);
-  // The rename itself reaches the disk with the folder's entry.
-  if (const int dir = ::open(file.parent_path().empty() ? "." : file.parent_path().c_str(), O_RDONLY | O_CLOEXEC);
-      dir >= 0) {
-    ::fsync(dir);
-    ::close(dir);
-  }
+  sync_folder_of(file);  // the rename itself reaches the disk with the folder's entry
 }
 
 Checkpoint peek_checkpoint(const std::filesystem::path& file) {

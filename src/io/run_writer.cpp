@@ -153,7 +153,17 @@ struct SnapshotInfo {
   std::int64_t step;
   double time_s;
   std::int64_t n;
+  // Where the snapshot's group header lies in the file: a resume reads the
+  // snapshot there, not through /snapshots, whose index later writes change
+  // (rebuild_from_checkpoint).
+  std::uint64_t header_address = 0;
 };
+
+std::uint64_t header_address(hid_t obj) {
+  H5O_info_t oi;
+  check(H5Oget_info2(obj, &oi, H5O_INFO_BASIC), "read an object's address");
+  return oi.addr;
+}
 
 std::string snapshot_name(std::size_t index) {
   char buf[24];  // 7 digits, up to 20 for the largest index
@@ -292,6 +302,126 @@ void require_room(const std::filesystem::path& file, std::uint64_t bytes) {
 }
 }  // namespace
 
+namespace {
+// Copies every attribute of `from` onto `to` (types and shapes as they are).
+void copy_attributes(hid_t from, hid_t to) {
+  H5O_info_t oi;
+  check(H5Oget_info2(from, &oi, H5O_INFO_NUM_ATTRS), "count the root's attributes");
+  for (hsize_t i = 0; i < oi.num_attrs; ++i) {
+    Handle a(check(H5Aopen_by_idx(from, ".", H5_INDEX_NAME, H5_ITER_INC, i, H5P_DEFAULT, H5P_DEFAULT), "open an attribute"),
+             H5Aclose);
+    const ssize_t len = H5Aget_name(a.get(), 0, nullptr);
+    if (len < 0) h5_fail("read an attribute's name");
+    std::string name(static_cast<std::size_t>(len) + 1, '\0');
+    H5Aget_name(a.get(), name.size(), name.data());
+    name.resize(static_cast<std::size_t>(len));
+    Handle type(check(H5Aget_type(a.get()), "read the type of attribute " + name), H5Tclose);
+    Handle space(check(H5Aget_space(a.get()), "read the shape of attribute " + name), H5Sclose);
+    const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+    if (points < 0) h5_fail("read the shape of attribute " + name);
+    const bool strings = H5Tis_variable_str(type.get()) > 0;  // the writers' only variable-length type
+    std::vector<unsigned char> buf(static_cast<std::size_t>(points) * (strings ? sizeof(char*) : H5Tget_size(type.get())));
+    check(H5Aread(a.get(), type.get(), buf.data()), "read attribute " + name);
+    Handle b(check(H5Acreate2(to, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), "copy attribute " + name),
+             H5Aclose);
+    const herr_t rc = H5Awrite(b.get(), type.get(), buf.data());
+    if (strings) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, buf.data());
+    check(rc, "copy attribute " + name);
+  }
+}
+
+// The number of resumes behind a run's file (its root attribute "resumes"),
+// or -1 if it does not open or has none.
+std::int64_t resumes_of(const std::filesystem::path& file) {
+  std::int64_t n = -1;
+  H5E_BEGIN_TRY {
+    const Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    const Handle a(f.get() < 0 ? -1 : H5Aopen(f.get(), "resumes", H5P_DEFAULT), H5Aclose);
+    if (a.get() < 0 || H5Aread(a.get(), H5T_NATIVE_INT64, &n) < 0) n = -1;
+  }
+  H5E_END_TRY;
+  return n;
+}
+
+// Rebuilds `source` as its checkpoint left it, into `target` (a new file):
+// the root's attributes, every object beside /snapshots (the series and
+// tables whole: the resumed writer shrinks them to the checkpoint's rows)
+// and the checkpoint's snapshots, each read at its header's address.
+// Nothing written after the checkpoint is read: a kill -9 inside a flush can
+// leave /snapshots naming a snapshot whose header never reached the disk
+// (seen once: "cannot delete snapshot 0000094"), and the snapshots written
+// before it keep their headers where the checkpoint says. `source` is only
+// read, so a resume that fails here leaves it as it was. Gives the new file
+// `resumes` and each snapshot's header address in it.
+void rebuild_from_checkpoint(const std::filesystem::path& source, const std::filesystem::path& target,
+                             std::vector<SnapshotInfo>& snapshots, std::int64_t resumes) {
+  const std::string name = source.string();
+  const auto damaged = [&](const std::string& what) {
+    return InputError(name, "", "", what + ": the output was damaged, the run cannot be resumed from it");
+  };
+  Handle old_file;
+  H5E_BEGIN_TRY { old_file = Handle(H5Fopen(source.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose); }
+  H5E_END_TRY;
+  if (old_file.get() < 0) throw damaged("it does not open as HDF5");
+  Handle new_file(check(H5Fcreate(target.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + target.string()),
+                  H5Fclose);
+  try {
+    const hid_t from = old_file.get(), to = new_file.get();
+    copy_attributes(from, to);
+    attr_int64(to, "resumes", resumes);
+    H5G_info_t gi;
+    check(H5Gget_info(from, &gi), "list the root of " + name);
+    for (hsize_t i = 0; i < gi.nlinks; ++i) {
+      ssize_t len = -1;
+      H5E_BEGIN_TRY { len = H5Lget_name_by_idx(from, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT); }
+      H5E_END_TRY;
+      if (len < 0) throw damaged("its root group does not list");
+      std::string link(static_cast<std::size_t>(len) + 1, '\0');
+      H5Lget_name_by_idx(from, ".", H5_INDEX_NAME, H5_ITER_INC, i, link.data(), link.size(), H5P_DEFAULT);
+      link.resize(static_cast<std::size_t>(len));
+      // /xdmf is written by finish(), again at the resumed run's end.
+      if (link == "snapshots" || link == "xdmf") continue;
+      herr_t rc = -1;
+      H5E_BEGIN_TRY { rc = H5Ocopy(from, link.c_str(), to, link.c_str(), H5P_DEFAULT, H5P_DEFAULT); }
+      H5E_END_TRY;
+      if (rc < 0) throw damaged("/" + link + " does not read");
+    }
+    Handle snaps = h5::group(to, "snapshots");
+    for (SnapshotInfo& s : snapshots) {
+      const auto lost = [&] { return damaged("snapshot " + s.group + ", written before the checkpoint, does not read"); };
+      hid_t id = -1;
+      H5E_BEGIN_TRY { id = H5Oopen_by_addr(from, s.header_address); }
+      H5E_END_TRY;
+      if (id < 0) throw lost();
+      const Handle obj(id, H5Oclose);
+      std::int64_t step = -1;
+      herr_t rc = -1;
+      H5E_BEGIN_TRY {
+        const Handle a(H5Aopen(obj.get(), "step", H5P_DEFAULT), H5Aclose);
+        rc = a.get() < 0 ? -1 : H5Aread(a.get(), H5T_NATIVE_INT64, &step);
+      }
+      H5E_END_TRY;
+      if (rc < 0) throw lost();
+      if (step != s.step)
+        throw InputError(name, "", "", "snapshot " + s.group + " is of step " + std::to_string(step) +
+                                           ", the checkpoint's of step " + std::to_string(s.step) +
+                                           ": this output is not the checkpoint's run");
+      H5E_BEGIN_TRY { rc = H5Ocopy(obj.get(), ".", snaps.get(), s.group.c_str(), H5P_DEFAULT, H5P_DEFAULT); }
+      H5E_END_TRY;
+      if (rc < 0) throw lost();
+      const Handle copy(check(H5Oopen(snaps.get(), s.group.c_str(), H5P_DEFAULT), "open snapshot " + s.group), H5Oclose);
+      s.header_address = header_address(copy.get());
+    }
+    snaps.reset();
+    check(H5Fflush(to, H5F_SCOPE_GLOBAL), "flush " + target.string());
+  } catch (...) {
+    new_file.reset();
+    std::filesystem::remove(target);
+    throw;
+  }
+}
+}  // namespace
+
 struct RunWriter::Impl {
   std::filesystem::path out_dir, partial, final_h5;
   RunInfo info;
@@ -320,10 +450,13 @@ struct RunWriter::Impl {
   };
   std::vector<MeshLayout> meshes;
   bool existing = false;                 // resumed: the file and its datasets exist
+  // The resumes behind the file (its root attribute "resumes"): the
+  // checkpoint's snapshot addresses are those of the file with its count.
+  std::int64_t resumes = 0;
   std::vector<hsize_t> resumed_table_rows;  // per table, from the checkpoint
   // Wall time spent writing (this session's: a resumed run counts from its
   // resume), s, for summary.json's output_seconds.
-  double snapshot_write_s = 0, series_write_s = 0;
+  double snapshot_write_s = 0, series_write_s = 0, resume_rebuild_s = 0;
   std::int64_t reopens = 0;  // by flush_and_bound_cache, for summary.json
 
   void open_layout();
@@ -390,6 +523,7 @@ void RunWriter::Impl::flush_and_bound_cache(const std::string& what) {
 namespace {
 template <class Archive, class Impl>
 void writer_fields(Archive& ar, Impl& m) {
+  ar.field("resumes", m.resumes);
   ar.field("rows", m.rows);
   ar.field("have_last", m.have_last);
   ar.field("last.step", m.last.step);
@@ -400,10 +534,17 @@ void writer_fields(Archive& ar, Impl& m) {
   ar.field("last.wall_loads", m.last.wall_loads);
   std::vector<std::int64_t> steps, counts;
   std::vector<double> times;
-  for (const SnapshotInfo& x : m.snapshots) { steps.push_back(x.step); counts.push_back(x.n); times.push_back(x.time_s); }
+  std::vector<std::uint64_t> addresses;
+  for (const SnapshotInfo& x : m.snapshots) {
+    steps.push_back(x.step);
+    counts.push_back(x.n);
+    times.push_back(x.time_s);
+    addresses.push_back(x.header_address);
+  }
   ar.field("snapshot_steps", steps);
   ar.field("snapshot_times_s", times);
   ar.field("snapshot_particles", counts);
+  ar.field("snapshot_header_addresses", addresses);
   std::vector<std::string> mesh_names, mesh_values;
   std::vector<std::int64_t> mesh_sizes;  // vertices, cells, nodes per cell of each
   for (const auto& x : m.meshes) {
@@ -429,11 +570,12 @@ void writer_fields(Archive& ar, Impl& m) {
       m.meshes.push_back(std::move(x));
     }
   }
-  if (steps.size() != times.size() || steps.size() != counts.size())
+  if (steps.size() != times.size() || steps.size() != counts.size() || steps.size() != addresses.size())
     throw state::MismatchError("the writer's snapshot lists differ in length");
   if constexpr (std::is_same_v<Archive, state::Reader>) {
     m.snapshots.clear();
-    for (std::size_t k = 0; k < steps.size(); ++k) m.snapshots.push_back({snapshot_name(k), steps[k], times[k], counts[k]});
+    for (std::size_t k = 0; k < steps.size(); ++k)
+      m.snapshots.push_back({snapshot_name(k), steps[k], times[k], counts[k], addresses[k]});
   }
 }
 }  // namespace
@@ -483,6 +625,7 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   attr_string(root, "command_line", info.command_line);
   attr_string(root, "snapshot_compression", info.compress_snapshots ? "gzip level 4 after shuffle" : "none");
   attr_string(root, "status", "running");
+  attr_int64(root, "resumes", 0);
   m.open_layout();
 }
 
@@ -504,26 +647,42 @@ RunWriter::RunWriter(ResumeTag, const std::filesystem::path& out_dir, const std:
   if (!std::filesystem::exists(m.partial) && std::filesystem::exists(m.final_h5))
     std::filesystem::rename(m.final_h5, m.partial);
   for (const char* stale : {"run.h5", "run.xdmf", "summary.json"}) std::filesystem::remove(out_dir / stale);
-  if (!std::filesystem::exists(m.partial))
-    throw InputError(m.partial.string(), "", "", "missing: the run's output to resume is not in " + out_dir.string());
-  {
-    // The partial file must open before anything is changed in it.
-    const Handle fapl = run_file_access();
-    H5E_BEGIN_TRY { m.file = Handle(H5Fopen(m.partial.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose); }
-    H5E_END_TRY;
-    if (m.file.get() < 0)
-      throw InputError(m.partial.string(), "", "", "does not open as HDF5: the output was damaged, the run cannot be resumed");
+  // The file the checkpoint's addresses are in: the partial file, or the one
+  // an earlier resume rebuilt it from, when that resume was stopped before
+  // its first checkpoint (discard_resume_source).
+  const std::filesystem::path before = out_dir / kResumeSourceName;
+  std::filesystem::path source;
+  for (const auto& p : {m.partial, before})
+    if (source.empty() && std::filesystem::exists(p) && resumes_of(p) == m.resumes) source = p;
+  if (source.empty()) {
+    if (!std::filesystem::exists(m.partial) && !std::filesystem::exists(before))
+      throw InputError(m.partial.string(), "", "", "missing: the run's output to resume is not in " + out_dir.string());
+    throw InputError(m.partial.string(), "resumes", std::to_string(resumes_of(m.partial)),
+                     "is not the output that the checkpoint was written with (that one had been resumed " +
+                         std::to_string(m.resumes) + " times): it does not open, or it is another run's");
   }
+  // Built beside, then in place: a kill at any moment leaves the source.
+  const std::filesystem::path rebuilt = temp_path_for(m.partial);
+  {
+    const ScopeTimer timer(m.resume_rebuild_s);
+    rebuild_from_checkpoint(source, rebuilt, m.snapshots, m.resumes + 1);
+    if (source == m.partial) {
+      std::filesystem::rename(m.partial, before);
+      sync_folder_of(before);
+    }
+    publish_durably(rebuilt, m.partial);
+  }
+  ++m.resumes;
+  const Handle fapl = run_file_access();
+  m.file = Handle(check(H5Fopen(m.partial.c_str(), H5F_ACC_RDWR, fapl.get()), "open " + m.partial.string()), H5Fclose);
   const hid_t root = m.file.get();
   attr_string(root, "status", "running");
   attr_string(root, "resumed_command_line", info.command_line);
   attr_int64(root, "threads", info.threads);
   m.open_layout();
-  // What the run wrote after its checkpoint is written again by the resumed run.
+  // The rows written after the checkpoint are written again by the resumed
+  // run (the tables' in add_table).
   for (Series* x : m.all_series()) x->truncate(m.rows);
-  for (std::size_t k = m.snapshots.size(); H5Lexists(m.snapshots_group.get(), snapshot_name(k).c_str(), H5P_DEFAULT) > 0; ++k)
-    check(H5Ldelete(m.snapshots_group.get(), snapshot_name(k).c_str(), H5P_DEFAULT), "delete snapshot " + snapshot_name(k));
-  if (H5Lexists(root, "xdmf", H5P_DEFAULT) > 0) check(H5Ldelete(root, "xdmf", H5P_DEFAULT), "delete /xdmf");
 }
 
 RunWriter::~RunWriter() = default;  // Impl's handles close the file; run.h5.partial stays.
@@ -618,6 +777,12 @@ std::int64_t RunWriter::file_reopens() const { return impl_->reopens; }
 
 void RunWriter::flush() { impl_->flush_and_bound_cache(impl_->partial.string()); }
 
+void RunWriter::discard_resume_source() {
+  const std::filesystem::path before = impl_->out_dir / kResumeSourceName;
+  std::error_code ec;
+  if (std::filesystem::remove(before, ec)) sync_folder_of(before);
+}
+
 void RunWriter::write_meshes(std::int64_t snapshot_group, const std::vector<MeshFrame>& meshes) {
   Impl& m = *impl_;
   std::vector<Impl::MeshLayout> layout;
@@ -694,10 +859,11 @@ void RunWriter::write_snapshot(std::int64_t step, double time_s, const Particles
   if (!meshes.empty()) write_meshes(g.get(), meshes);
   attr_int64(g.get(), "step", step);
   attr_double(g.get(), "time_s", time_s);
+  const std::uint64_t address = header_address(g.get());
   g.reset();  // closed before the flush, which may reopen the file
   // A killed run keeps everything up to here.
   m.flush_and_bound_cache(m.partial.string());
-  m.snapshots.push_back({name, step, time_s, static_cast<std::int64_t>(n)});
+  m.snapshots.push_back({name, step, time_s, static_cast<std::int64_t>(n), address});
 }
 
 void RunWriter::finish(const RunSummary& s) {
@@ -764,7 +930,8 @@ void RunWriter::finish(const RunSummary& s) {
   j["series_rows"] = m.rows;
   j["snapshots"] = m.snapshots.size();
   j["snapshot_compression"] = m.info.compress_snapshots ? "gzip" : "none";
-  j["output_seconds"] = {{"snapshots_s", m.snapshot_write_s}, {"series_s", m.series_write_s}};
+  j["output_seconds"] = {
+      {"snapshots_s", m.snapshot_write_s}, {"series_s", m.series_write_s}, {"resume_rebuild_s", m.resume_rebuild_s}};
   j["run_h5_bytes"] = static_cast<std::int64_t>(std::filesystem::file_size(m.final_h5));
   nlohmann::json e = nlohmann::json::object();
   if (m.have_last) {

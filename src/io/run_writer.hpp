@@ -122,6 +122,13 @@ public:
   void set_attribute(const std::string& name, const std::string& value);
   // Flushes the file (also done by each snapshot).
   void flush();
+  // A resume rebuilds run.h5.partial from the file its checkpoint points
+  // into and keeps that file, as kResumeSourceName, until a checkpoint of the
+  // rebuilt file is on disk (or the run completes): a resume stopped before
+  // its first checkpoint is then resumed from it again. Call after each
+  // checkpoint is written, and after a completed run removes its checkpoint.
+  void discard_resume_source();
+  static constexpr const char* kResumeSourceName = ".run.h5.before_resume";
   // Writes the final attributes, closes and renames the file to run.h5, then
   // writes run.xdmf and summary.json (both atomically). Call once.
   void finish(const RunSummary& s);

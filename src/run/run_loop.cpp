@@ -47,6 +47,7 @@ void checkpoint(const SteppedRun& run, io::RunWriter& writer, const CheckpointPl
   c.loop_state = l.take();
   c.run_state = r.take();
   io::write_checkpoint(plan.file, c);
+  writer.discard_resume_source();  // the checkpoint now points into the file being written
 }
 
 // The guard's message: where it fired and the checkpoint to go back to.
@@ -174,7 +175,10 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
   if (run.steps_done() != loop.last_snapshot) run.write_snapshot(writer);
   out.wall_s = wall_clock_s() - t0 + loop.wall_s_before;
   // A finished run needs no checkpoint; a stopped or failed one keeps its last.
-  if (checkpoints && out.completed()) std::filesystem::remove(plan.file);
+  if (out.completed()) {
+    if (checkpoints) std::filesystem::remove(plan.file);
+    writer.discard_resume_source();
+  }
   return out;
 }
 

@@ -39,7 +39,7 @@ SHORT_DRUM = ["--set", "time.duration_s=0.3", "--set", "output.checkpoint_every_
               "--set", "output.snapshot_every_steps=400", "--set", "output.series_every_steps=10"]
 
 # Root attributes that describe a session, not the run's results.
-SESSION_ATTRS = {"wall_seconds", "particle_steps_per_s", "command_line", "resumed_command_line", "threads"}
+SESSION_ATTRS = {"wall_seconds", "particle_steps_per_s", "command_line", "resumed_command_line", "threads", "resumes"}
 
 
 def run(args, **kw):

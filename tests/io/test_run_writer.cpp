@@ -4,8 +4,11 @@
 #include <hdf5.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/input_error.hpp"
+#include "common/state_archive.hpp"
 #include "io/run_writer.hpp"
 #include "test_util.hpp"
 
@@ -260,6 +263,177 @@ TEST(RunWriter, InterruptedStatusAndStaleOutputsRemoved) {
   EXPECT_EQ(j["status"], "interrupted");
   EXPECT_TRUE(j["final_energies"].empty());
   EXPECT_EQ(j["snapshots"], 0);
+}
+
+// A run that writes kCheckpointed rows and snapshots, checkpoints its writer,
+// writes two more and is killed (its writer destroyed, run.h5.partial left):
+// returns the checkpoint's writer state.
+constexpr std::int64_t kCheckpointed = 3;
+std::string run_killed_after_its_checkpoint(const std::filesystem::path& dir) {
+  RunWriter w(dir, scene(), info());
+  const int table = w.add_table("sensors", {{"time_s"}});
+  std::string state;
+  for (std::int64_t k = 0; k < kCheckpointed + 2; ++k) {
+    if (k == kCheckpointed) {
+      w.flush();
+      state::Writer sw;
+      w.save_state(sw);
+      state = sw.take();
+    }
+    w.append_series(sample(k));
+    w.append_row(table, {double(k)});
+    w.write_snapshot(k, double(k) * 1e-5, particles(double(k)));
+  }
+  return state;
+}
+
+// Overwrites the first bytes of the object header at `path` in the closed
+// file with zeros: HDF5 then refuses the object ("bad object header version").
+void damage_object_header(const std::filesystem::path& file, const char* path) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t o = H5Oopen(f, path, H5P_DEFAULT);
+  ASSERT_GE(o, 0) << path;
+  H5O_info_t oi;
+  ASSERT_GE(H5Oget_info2(o, &oi, H5O_INFO_BASIC), 0);
+  H5Oclose(o);
+  H5Fclose(f);
+  std::fstream io(file, std::ios::binary | std::ios::in | std::ios::out);
+  io.seekp(static_cast<std::streamoff>(oi.addr));
+  const std::string zeros(32, '\0');
+  io.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  ASSERT_TRUE(io.good()) << path;
+}
+
+// A kill -9 inside a flush can leave /snapshots naming a snapshot whose
+// header never reached the disk, or /snapshots itself half updated; the
+// resume must not read them (it once failed: "cannot delete snapshot
+// 0000094"). Here both are damaged on purpose, and the resumed run's file
+// must be the whole run's.
+TEST(RunWriter, ResumeReadsNothingWrittenAfterItsCheckpoint) {
+  const auto dir = test::scratch_dir();
+  const std::string state = run_killed_after_its_checkpoint(dir);
+  damage_object_header(dir / "run.h5.partial", "/snapshots/0000004");
+  damage_object_header(dir / "run.h5.partial", "/snapshots");
+  {
+    RunWriter w(RunWriter::ResumeTag{}, dir, "configs/tiny.yaml", info(), state);
+    const int table = w.add_table("sensors", {{"time_s"}});
+    for (std::int64_t k = kCheckpointed; k < kCheckpointed + 3; ++k) {
+      w.append_series(sample(k));
+      w.append_row(table, {double(k)});
+      w.write_snapshot(k, double(k) * 1e-5, particles(double(k)));
+    }
+    w.finish(RunSummary{});
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / ".run.h5.partial.partial"));  // the rebuild's file, renamed
+  const hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_doubles(f, "/series/step"), (std::vector<double>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(read_doubles(f, "/sensors/time_s"), (std::vector<double>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(read_string_attr(f, "config_text"), scene().source_text);  // the root's attributes carried over
+  H5G_info_t gi;
+  const hid_t snaps = H5Gopen2(f, "/snapshots", H5P_DEFAULT);
+  ASSERT_GE(snaps, 0);
+  ASSERT_GE(H5Gget_info(snaps, &gi), 0);
+  EXPECT_EQ(gi.nlinks, 6u);
+  H5Gclose(snaps);
+  for (int k = 0; k < 6; ++k) {
+    char path[64];
+    std::snprintf(path, sizeof path, "/snapshots/%07d/velocity_mps", k);
+    EXPECT_EQ(read_doubles(f, path)[0], 10.0 + k) << path;  // the particle of id 10 comes first
+  }
+  H5Fclose(f);
+  const auto j = nlohmann::json::parse(test::read_file(dir / "summary.json"));
+  EXPECT_EQ(j["snapshots"], 6);
+  EXPECT_EQ(j["series_rows"], 6);
+}
+
+// What the checkpoint covers must read: a snapshot before it that does not
+// is an input error naming it, and the file is left as it was.
+TEST(RunWriter, ResumeRefusesASnapshotDamagedBeforeItsCheckpoint) {
+  const auto dir = test::scratch_dir();
+  const std::string state = run_killed_after_its_checkpoint(dir);
+  damage_object_header(dir / "run.h5.partial", "/snapshots/0000001");
+  const std::string before = test::read_file(dir / "run.h5.partial");
+  try {
+    RunWriter w(RunWriter::ResumeTag{}, dir, "configs/tiny.yaml", info(), state);
+    FAIL() << "resumed from a damaged file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("snapshot 0000001, written before the checkpoint, does not read"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(test::read_file(dir / "run.h5.partial"), before);
+  EXPECT_FALSE(std::filesystem::exists(dir / ".run.h5.partial.partial"));
+}
+
+double read_int_attr(hid_t obj, const char* name) {
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  std::int64_t v = -1;
+  H5Aread(a, H5T_NATIVE_INT64, &v);
+  H5Aclose(a);
+  return double(v);
+}
+
+// A resume rebuilds the file, so the checkpoint's snapshot addresses are the
+// old file's until the resumed run writes its own checkpoint. A resume
+// stopped before that (it failed so, "snapshot 0000032 ... does not read",
+// in cli.resume's kill test) is resumed again from the file kept beside.
+TEST(RunWriter, AResumeStoppedBeforeItsFirstCheckpointResumesAgain) {
+  const auto dir = test::scratch_dir();
+  const std::string state0 = run_killed_after_its_checkpoint(dir);
+  const auto before = dir / RunWriter::kResumeSourceName;
+  const auto resumed_writes = [&](RunWriter& w, std::int64_t from, std::int64_t to) {
+    const int table = 0;  // each resumed writer's add_table("sensors"), below
+    for (std::int64_t k = from; k < to; ++k) {
+      w.append_series(sample(k));
+      w.append_row(table, {double(k)});
+      w.write_snapshot(k, double(k) * 1e-5, particles(double(k)));
+    }
+  };
+  {
+    RunWriter w(RunWriter::ResumeTag{}, dir, "configs/tiny.yaml", info(), state0);
+    w.add_table("sensors", {{"time_s"}});
+    resumed_writes(w, kCheckpointed, kCheckpointed + 2);
+  }  // killed before its first checkpoint
+  ASSERT_TRUE(std::filesystem::exists(before));
+  std::string state1;
+  {
+    RunWriter w(RunWriter::ResumeTag{}, dir, "configs/tiny.yaml", info(), state0);  // the same checkpoint again
+    w.add_table("sensors", {{"time_s"}});
+    resumed_writes(w, kCheckpointed, kCheckpointed + 1);
+    w.flush();
+    state::Writer sw;
+    w.save_state(sw);
+    state1 = sw.take();
+    w.discard_resume_source();  // the run loop's step once the checkpoint is on disk
+    EXPECT_FALSE(std::filesystem::exists(before));
+    resumed_writes(w, kCheckpointed + 1, kCheckpointed + 2);
+  }  // killed after it
+  {
+    RunWriter w(RunWriter::ResumeTag{}, dir, "configs/tiny.yaml", info(), state1);
+    w.add_table("sensors", {{"time_s"}});
+    resumed_writes(w, kCheckpointed + 1, kCheckpointed + 3);
+    w.finish(RunSummary{});
+    w.discard_resume_source();
+  }
+  EXPECT_FALSE(std::filesystem::exists(before));
+  const hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_doubles(f, "/series/step"), (std::vector<double>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(read_doubles(f, "/sensors/time_s"), (std::vector<double>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(read_doubles(f, "/snapshots/0000005/velocity_mps")[0], 15.0);
+  EXPECT_EQ(read_int_attr(f, "resumes"), 2.0);  // two resumes behind the file, the first one's rebuild undone
+  H5Fclose(f);
+  // A checkpoint whose file is gone (here: the first one's, discarded) is refused.
+  std::filesystem::rename(dir / "run.h5", dir / "run.h5.partial");
+  try {
+    RunWriter w(RunWriter::ResumeTag{}, dir, "configs/tiny.yaml", info(), state0);
+    FAIL() << "resumed into another file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not the output that the checkpoint was written with"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(RunWriter, MisuseIsAnInternalError) {
