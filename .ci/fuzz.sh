@@ -12,7 +12,11 @@
 # Environment: PFW_FUZZ_BUILD_JOBS (default 1), PFW_FUZZ_RSS_LIMIT_MB (2048),
 # PFW_FUZZ_TIMEOUT (seconds one input may take, default 30; 60 for sweeps),
 # PFW_FUZZ_EXCLUDE (harnesses to leave out of the default set, e.g.
-# "fuzz_record_h5": it mostly fuzzes libhdf5, which does not survive it).
+# "fuzz_record_h5": it mostly fuzzes libhdf5, which does not survive it),
+# PFW_FUZZ_MEASURE=cpu (SECONDS are the harness's own CPU seconds, not wall
+# seconds: for a campaign beside other work on the same cores, run in
+# pieces of at most 600 s of wall time over one corpus until it has had
+# them; the table's "seconds" are then CPU seconds).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
@@ -47,6 +51,20 @@ else
   done
 fi
 
+# cpu_s: the CPU seconds (user + system) of this shell's finished children
+# so far. `times` runs in this shell: in a command substitution's subshell it
+# would count that subshell's children, none.
+times_file=$(mktemp)
+trap 'rm -f "$times_file"' EXIT
+children_cpu_s() {
+  local lines
+  times >"$times_file"
+  mapfile -t lines <"$times_file"  # "0m12.345s 0m1.234s" (the children's line is the second)
+  cpu_s=0
+  [[ ${lines[1]:-} =~ ^([0-9]+)m([0-9]+)\.[0-9]+s\ ([0-9]+)m([0-9]+)\.[0-9]+s$ ]] || return 0
+  cpu_s=$((10#${BASH_REMATCH[1]} * 60 + 10#${BASH_REMATCH[2]} + 10#${BASH_REMATCH[3]} * 60 + 10#${BASH_REMATCH[4]}))
+}
+
 bin=build/fuzz/tests/fuzz
 work=build/fuzz/fuzz-work
 findings=build/fuzz/fuzz-findings
@@ -62,15 +80,29 @@ for h in "${harnesses[@]}"; do
   rm -rf "$w"
   mkdir -p "$w/corpus" "$w/artifacts"
   cp tests/fuzz/corpus/"$h"/* "$w/corpus/" 2>/dev/null || true
-  args=(-max_total_time="$secs" -rss_limit_mb="$rss" -print_final_stats=1 -artifact_prefix="$PWD/$w/artifacts/")
+  args=(-rss_limit_mb="$rss" -print_final_stats=1 -artifact_prefix="$PWD/$w/artifacts/")
   case $h in
     fuzz_sweep_file) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-60}" -dict=tests/fuzz/yaml.dict) ;;
     fuzz_scene_config | fuzz_wheel_config) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}" -dict=tests/fuzz/yaml.dict) ;;
     *) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}") ;;
   esac
-  OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive "$bin/$h" "${args[@]}" "$w/corpus" >"$w/fuzz.log" 2>&1
-  rc=$?
-  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$w/fuzz.log" | tail -1)
+  used=0
+  : >"$w/fuzz.log"
+  while :; do
+    piece=$secs
+    if [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]]; then piece=$((secs - used < 600 ? secs - used : 600)); fi
+    children_cpu_s
+    before=$cpu_s
+    OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive "$bin/$h" "${args[@]}" -max_total_time="$piece" "$w/corpus" \
+      >>"$w/fuzz.log" 2>&1
+    rc=$?
+    children_cpu_s
+    used=$((used + cpu_s - before))
+    ((cpu_s > before)) || [[ ${PFW_FUZZ_MEASURE:-wall} != cpu ]] || { echo "fuzz.sh: $h took no CPU time" >&2; break; }
+    [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]] && ((rc == 0 && used < secs)) && [[ -z $(ls -A "$w/artifacts") ]] || break
+  done
+  [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]] || used=$secs
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$w/fuzz.log" | awk '{n += $1} END {print n}')
   last=$(grep -E '^#[0-9]+.*cov: ' "$w/fuzz.log" | tail -1)
   cov=$(sed -nE 's/.*cov: ([0-9]+).*/\1/p' <<<"$last")
   ft=$(sed -nE 's/.*ft: ([0-9]+).*/\1/p' <<<"$last")
@@ -81,7 +113,7 @@ for h in "${harnesses[@]}"; do
     mkdir -p "$findings/$h"
     cp "$w"/artifacts/* "$w/fuzz.log" "$findings/$h/" 2>/dev/null
   fi
-  printf '%-20s %8s %10s %8s %7s  %s\n' "$h" "$secs" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$result"
+  printf '%-20s %8s %10s %8s %7s  %s\n' "$h" "$used" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$result"
 done
 
 if ((${#failed[@]})); then
