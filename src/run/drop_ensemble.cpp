@@ -64,7 +64,7 @@ SpunUp spun_up_state(const wheel::WheelRunConfig& cfg, const std::filesystem::pa
   wheel::RollingDrop drop(cfg);
   drop.hold_until_ready();
   install_stop_handlers();
-  Progress progress(cfg.drop.spin_max_s, quiet);
+  Progress progress(drop.time_s(), drop.sim().steps_done(), quiet);
   while (!drop.ready_to_release()) {
     if (g_stop_requested.load()) {
       interrupted = true;
@@ -72,7 +72,7 @@ SpunUp spun_up_state(const wheel::WheelRunConfig& cfg, const std::filesystem::pa
       return out;
     }
     drop.step();
-    progress.update(drop.time_s(), drop.sim().steps_done());
+    progress.update(drop.time_s(), drop.sim().steps_done(), cfg.drop.spin_max_s, /*end_is_bound=*/true);
   }
   progress.finish();
   state::Writer w;

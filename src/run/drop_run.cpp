@@ -104,7 +104,7 @@ public:
     const double rev_s = wheel::steady_window_s(cfg.drop);
     sample_every_s_ = rev_s * cfg.drop.charge_sample_deg / 360.0;
     window_s_ = rev_s * cfg.drop.charge_revolutions;
-    end_s_ = spin_ ? cfg.drop.spin_max_s + window_s_ + sample_every_s_ : drop.max_time_s();
+    end_s_ = cfg.drop.spin_max_s + rev_s + window_s_ + sample_every_s_;  // a spin run's, at most (the hold's last window too)
     const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
     const io::RunWriter::Column phase{"phase", 0, true, kPhaseCodes};
     sensors_ = w.add_table("sensors", {{"time_s"}, {"accel_arm_mps2"}, {"accel_record_mps2"}, {"accel_centre_mps2"},
@@ -164,7 +164,8 @@ public:
   }
   std::int64_t steps_done() const override { return drop_.sim().steps_done(); }
   double time_s() const override { return drop_.sim().time_s(); }
-  double end_time_s() const override { return end_s_; }
+  double end_time_s() const override { return spin_ ? end_s_ : drop_.max_time_s(); }
+  bool end_time_is_bound() const override { return spin_ || drop_.max_time_is_bound(); }
   void write_series(io::RunWriter& w) override {
     w.append_series(drop_.sim().sample());
     const wheel::SystemEnergy e = drop_.energy();

@@ -43,12 +43,13 @@ double wall_clock_s() {
   return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
 }
 
-Progress::Progress(double end_time_s, bool quiet)
-    : end_time_s_(end_time_s),
-      terminal_(!quiet && isatty(STDOUT_FILENO)),
+Progress::Progress(double start_time_s, std::int64_t start_steps, bool quiet)
+    : terminal_(!quiet && isatty(STDOUT_FILENO)),
       log_(!quiet && !terminal_),
       log_every_s_(kLogEveryS),
       start_wall_s_(wall_clock_s()),
+      start_time_s_(start_time_s),
+      start_steps_(start_steps),
       last_draw_s_(start_wall_s_) {
   if (const char* e = std::getenv("PFWHEEL_PROGRESS_EVERY_S")) {
     char* end = nullptr;
@@ -57,19 +58,23 @@ Progress::Progress(double end_time_s, bool quiet)
   }
 }
 
-void Progress::update(double time_s, std::int64_t steps_done) {
+void Progress::update(double time_s, std::int64_t steps_done, double end_time_s, bool end_is_bound) {
   if (!terminal_ && !log_) return;
   const double now = wall_clock_s();
   if (now - last_draw_s_ < (terminal_ ? 0.5 : log_every_s_)) return;  // a terminal: twice a second at most
   last_draw_s_ = now;
-  const double elapsed = now - start_wall_s_;
-  const double rate = elapsed > 0 ? static_cast<double>(steps_done) / elapsed : 0.0;
-  const double eta = time_s > 0 ? elapsed * (end_time_s_ - time_s) / time_s : 0.0;
+  const double elapsed = now - start_wall_s_, simulated = time_s - start_time_s_;
+  const double rate = elapsed > 0 ? static_cast<double>(steps_done - start_steps_) / elapsed : 0.0;
+  const double eta = simulated > 0 ? elapsed * (end_time_s - time_s) / simulated : 0.0;
+  // A drop before its impact ends at most at end_time_s (a steady hold or an
+  // early impact ends it sooner), so its ETA is at most this.
+  const char* at_most = end_is_bound ? "at most " : "";
   if (terminal_)
-    std::printf("\r  t = %.4f / %.4f s simulated | %.0f steps/s | ETA %.0f s   ", time_s, end_time_s_, rate, eta);
+    std::printf("\r  t = %.4f / %s%.4f s simulated | %.0f steps/s | ETA %s%.0f s   ", time_s, at_most, end_time_s,
+                rate, at_most, eta);
   else
-    std::printf("  t = %.4f / %.4f s simulated, %lld steps, %.0f s wall, %.0f steps/s, ETA %.0f s\n", time_s,
-                end_time_s_, static_cast<long long>(steps_done), elapsed, rate, eta);
+    std::printf("  t = %.4f / %s%.4f s simulated, %lld steps, %.0f s wall, %.0f steps/s, ETA %s%.0f s\n", time_s,
+                at_most, end_time_s, static_cast<long long>(steps_done), elapsed, rate, at_most, eta);
   std::fflush(stdout);
 }
 

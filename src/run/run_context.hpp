@@ -39,14 +39,17 @@ double wall_clock_s();
 class Progress {
 public:
   static constexpr double kLogEveryS = 60.0;
-  Progress(double end_time_s, bool quiet);
-  void update(double time_s, std::int64_t steps_done);
+  // From the session's start (a resumed run's: its checkpoint), so that the
+  // rates and the ETA are this session's.
+  Progress(double start_time_s, std::int64_t start_steps, bool quiet);
+  // end_time_s: the end as far as known now; end_is_bound: it is at most that.
+  void update(double time_s, std::int64_t steps_done, double end_time_s, bool end_is_bound);
   void finish();
 private:
-  double end_time_s_;
   bool terminal_, log_;
   double log_every_s_;
-  double start_wall_s_;
+  double start_wall_s_, start_time_s_;
+  std::int64_t start_steps_;
   double last_draw_s_ = -1.0;
 };
 

@@ -78,7 +78,7 @@ std::string energy_growth_message(double created_j, double handled_j) {
 LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig& output, bool quiet,
                      const CheckpointPlan& plan, const std::optional<std::string>& resumed_loop_state) {
   install_stop_handlers();
-  Progress progress(run.end_time_s(), quiet);
+  Progress progress(run.time_s(), run.steps_done(), quiet);
   LoopOutcome out;
   const double t0 = wall_clock_s();
   // Each cadence counted in steps or, where its _s key is given, in simulated
@@ -152,7 +152,7 @@ LoopOutcome run_loop(SteppedRun& run, io::RunWriter& writer, const OutputConfig&
         loop.next_checkpoint_s = (std::floor(run.time_s() / every_s + 1e-9) + 1.0) * every_s;
         save();
       }
-      progress.update(run.time_s(), s);
+      progress.update(run.time_s(), s, run.end_time_s(), run.end_time_is_bound());
     }
   } catch (const OutputError& e) {  // a full disk: stop, keep the last checkpoint
     out.output_failed = true;

@@ -39,7 +39,8 @@ public:
   virtual bool dense_snapshots() const { return false; }
   virtual std::int64_t steps_done() const = 0;
   virtual double time_s() const = 0;
-  virtual double end_time_s() const = 0;  // at most; for progress and ETA
+  virtual double end_time_s() const = 0;  // at most, as far as known now; for progress and ETA
+  virtual bool end_time_is_bound() const { return false; }  // end_time_s() a bound, not the end
   virtual void write_series(io::RunWriter& w) = 0;    // a row of every series
   virtual void write_snapshot(io::RunWriter& w) = 0;  // a snapshot (and the rows buffered since the last)
   // Everything the run would need to go on bit for bit (its model and its

@@ -98,8 +98,13 @@ public:
   bool done() const { return phase_ == DropPhase::done; }
   DropPhase phase() const { return phase_; }
   double time_s() const { return sim().time_s(); }
-  // Simulated time the sequence will reach at most (for progress and ETA).
+  // Simulated time the sequence will reach at most, as far as it is known
+  // now (for progress and ETA): the longest hold (to the first steady-test
+  // window's end past spin_max_s) and fall, then the release plus the
+  // longest fall, then the impact plus after_impact_s (exact).
   double max_time_s() const;
+  // Whether max_time_s() is still a bound (before the impact), not the end.
+  bool max_time_is_bound() const { return phase_ == DropPhase::hold || phase_ == DropPhase::fall; }
 
   const Simulation& sim() const { return *model_.sim; }
   // For timing only: the same results at any choice (Simulation).

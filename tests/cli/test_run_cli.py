@@ -5,6 +5,7 @@ Debian's /usr/bin/python3 (h5py, numpy).
 """
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -97,6 +98,34 @@ def test_a_run_whose_stdout_is_not_a_terminal_prints_a_progress_line_now_and_the
     r = subprocess.run([PFWHEEL] + args + ["--out", str(tmp_path / "b"), "--quiet"], capture_output=True, text=True,
                        env=env)
     assert r.returncode == 0 and r.stdout == "", r.stdout
+
+
+def test_a_drops_progress_says_at_most_until_the_impact_and_then_gives_the_end(tmp_path):
+    # A short drop of the reduced wheel (about 5 s): before the impact the
+    # end is a bound (a steady hold or an early impact ends it sooner), and
+    # it falls as the drop goes; after, it is the impact plus after_impact_s.
+    rdt_small = os.path.join(SRC, "configs", "rdt", "small.yaml")
+    out = tmp_path / "drop"
+    args = ["run", rdt_small, "--out", str(out), "--threads", "2", "--set", "fill.fill_pct=30",
+            "--set", "wheel_test.spin_min_s=0.05", "--set", "wheel_test.spin_max_s=0.1",
+            "--set", "wheel_test.drop_height_m=0.01", "--set", "wheel_test.after_impact_s=0.3"]
+    r = subprocess.run([PFWHEEL] + args, capture_output=True, text=True,
+                       env=dict(ENV, PFWHEEL_PROGRESS_EVERY_S="0.001"))
+    assert r.returncode == 0, r.stderr
+    impact_s = json.loads((out / "summary.json").read_text())["impact_time_s"]
+    rows = []
+    for l in r.stdout.splitlines():
+        m = re.match(r"  t = ([0-9.]+) / (at most )?([0-9.]+) s simulated, .* ETA (at most )?[0-9]+ s$", l)
+        if m:
+            assert bool(m.group(2)) == bool(m.group(4)), l
+            rows.append((float(m.group(1)), bool(m.group(2)), float(m.group(3))))
+    before = [x for x in rows if x[0] < impact_s - 1e-3]
+    after = [x for x in rows if x[0] > impact_s + 1e-3]
+    assert before and after, r.stdout
+    assert all(bound for _, bound, _ in before), r.stdout
+    assert all(not bound and abs(end - (impact_s + 0.3)) < 1e-4 for _, bound, end in after), r.stdout
+    ends = [end for _, _, end in rows]
+    assert all(b <= a for a, b in zip(ends, ends[1:])), ends  # the bound only tightens
 
 
 def test_run_writes_the_documented_outputs(tmp_path):
