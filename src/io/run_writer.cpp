@@ -606,8 +606,10 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   m.partial = out_dir / "run.h5.partial";
   m.final_h5 = out_dir / "run.h5";
   // Results of an earlier run in the same folder would otherwise sit beside
-  // this run's partial file and be taken for its results.
-  for (const char* stale : {"run.h5", "run.xdmf", "summary.json"}) std::filesystem::remove(out_dir / stale);
+  // this run's partial file and be taken for its results (or, the file an
+  // earlier resume kept, take its space).
+  for (const char* stale : {"run.h5", "run.xdmf", "summary.json", kResumeSourceName})
+    std::filesystem::remove(out_dir / stale);
 
   const Handle fapl = run_file_access();
   m.file = Handle(check(H5Fcreate(m.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),

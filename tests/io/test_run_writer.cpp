@@ -254,8 +254,10 @@ TEST(RunWriter, WithoutFinishLeavesThePartialFileReadable) {
 TEST(RunWriter, InterruptedStatusAndStaleOutputsRemoved) {
   const auto dir = test::scratch_dir();
   test::write_file(dir / "summary.json", "{\"stale\": true}");
+  test::write_file(dir / RunWriter::kResumeSourceName, "an earlier run's");
   RunWriter w(dir, scene(), info());
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / RunWriter::kResumeSourceName));
   RunSummary s;
   s.status = "interrupted";
   w.finish(s);
