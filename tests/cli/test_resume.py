@@ -128,13 +128,17 @@ def test_a_drop_stopped_by_sigterm_and_resumed_equals_the_uninterrupted_run(whol
 
 
 def test_a_drop_killed_at_random_moments_and_resumed_each_time_equals_the_uninterrupted_run(whole_drop, tmp_path):
-    """kill -9 at least 10 times, at random moments: during the build, the
-    hold, the fall, the contact, a snapshot or a checkpoint being written.
-    Each time the run is resumed (or begun again when killed before its
-    first checkpoint), until it completes."""
+    """kill -9 12 times, at random moments: during the build, the hold, the
+    fall, the contact, a snapshot or a checkpoint being written. Each time
+    the run is resumed (or begun again when killed before its first
+    checkpoint), until it completes, and its outputs must be the whole
+    run's. A run that completes before the twelfth kill (a fast machine
+    gets further between kills) is compared, and the kills go on in a new
+    run folder, so that the count does not depend on the machine's speed."""
     seed = int(os.environ.get("PFW_KILL_SEED", "20261218"))
     rng = random.Random(seed)
-    out = tmp_path / "drop"
+    runs = 0
+    out = tmp_path / "drop0"
     kills = resumes = restarts = 0
     while True:
         if (out / CHECKPOINT).exists():
@@ -158,11 +162,13 @@ def test_a_drop_killed_at_random_moments_and_resumed_each_time_equals_the_uninte
         rc = p.wait(120)
         err = p.stderr.read().decode()
         assert rc == 0, f"seed {seed}: exit {rc} after {kills} kills: {err}"
-        break
-    print(f"seed {seed}: {kills} kills, {resumes} resumes, {restarts} starts")
-    assert kills >= 10
+        assert_same_outputs(whole_drop, out, drop=True)
+        runs += 1
+        if kills >= 12:
+            break
+        out = tmp_path / f"drop{runs}"
+    print(f"seed {seed}: {kills} kills, {resumes} resumes, {restarts} starts, {runs} runs completed")
     assert resumes >= 5, "too few kills came after a checkpoint to test the resume"
-    assert_same_outputs(whole_drop, out, drop=True)
 
 
 def test_a_scene_run_stopped_by_sigint_and_resumed_equals_the_uninterrupted_run(tmp_path):
