@@ -610,6 +610,7 @@ RunWriter::RunWriter(const std::filesystem::path& out_dir, const std::string& co
   // earlier resume kept, take its space).
   for (const char* stale : {"run.h5", "run.xdmf", "summary.json", kResumeSourceName})
     std::filesystem::remove(out_dir / stale);
+  std::filesystem::remove(temp_path_for(m.partial));  // a resume's rebuild, killed before it was renamed
 
   const Handle fapl = run_file_access();
   m.file = Handle(check(H5Fcreate(m.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
