@@ -16,7 +16,13 @@
 # PFW_FUZZ_MEASURE=cpu (SECONDS are the harness's own CPU seconds, not wall
 # seconds: for a campaign beside other work on the same cores, run in
 # pieces of at most 600 s of wall time over one corpus until it has had
-# them; the table's "seconds" are then CPU seconds).
+# them; the table's "seconds" are then CPU seconds), PFW_FUZZ_PAST_HDF5=1
+# (an input that fails inside Debian's libhdf5, which pfwheel can neither
+# fix nor catch, tests/fuzz/findings/README.md section 8, is put aside in
+# <work>/libhdf5/ and counted, and the fuzzer starts again over the same
+# corpus until it has had its seconds; any other failure is a finding: for
+# fuzz_record_h5. libFuzzer's -fork mode would go on by itself, but it
+# keeps a leak as an empty input).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
@@ -65,6 +71,36 @@ children_cpu_s() {
   cpu_s=$((10#${BASH_REMATCH[1]} * 60 + 10#${BASH_REMATCH[2]} + 10#${BASH_REMATCH[3]} * 60 + 10#${BASH_REMATCH[4]}))
 }
 
+# Where an input the fuzzer kept fails: "libhdf5" when the first frame of
+# its report that is not the sanitizers', libFuzzer's or the C and C++
+# runtimes' is in libhdf5, else that frame (a finding). The report is the
+# fuzzer's own, from its log (a leak may not come back when its input is
+# replayed alone: libhdf5 keeps free lists across inputs); an input without
+# one is replayed.
+first_frame() {
+  local line
+  while IFS= read -r line; do
+    [[ $line =~ ^\ +#[0-9]+\  ]] || continue
+    [[ $line =~ __interceptor_|\ in\ (malloc|calloc|realloc|free|operator\ new|operator\ delete)|__asan|__sanitizer|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|libgcc_s ]] && continue
+    [[ $line == *libhdf5* ]] && { echo libhdf5; return; }
+    echo "${line#"${line%%[![:space:]]*}"}"
+    return
+  done
+  echo "no stack"
+}
+where_it_fails() {
+  local harness=$1 input=$2 log=$3 report
+  report=$(awk -v name="$(basename "$input")" '
+    /==[0-9]+==ERROR|ERROR: libFuzzer|==pfw-fuzz==/ { block = "" }
+    { block = block $0 "\n" }
+    index($0, "Test unit written to") && index($0, name) { printf "%s", block; exit }' "$log")
+  if [[ $report == *"#0 "* ]]; then
+    first_frame <<<"$report"
+  else
+    first_frame < <(OMP_NUM_THREADS=1 timeout 300 "$bin/$harness" -timeout=30 -rss_limit_mb="$rss" "$input" 2>&1)
+  fi
+}
+
 bin=build/fuzz/tests/fuzz
 work=build/fuzz/fuzz-work
 findings=build/fuzz/fuzz-findings
@@ -86,27 +122,45 @@ for h in "${harnesses[@]}"; do
     fuzz_scene_config | fuzz_wheel_config) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}" -dict=tests/fuzz/yaml.dict) ;;
     *) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}") ;;
   esac
-  used=0
+  used=0 upstream=0
+  mkdir -p "$w/libhdf5"
   : >"$w/fuzz.log"
   while :; do
-    piece=$secs
-    if [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]]; then piece=$((secs - used < 600 ? secs - used : 600)); fi
+    piece=$((secs - used))
+    [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]] && ((piece > 600)) && piece=600
     children_cpu_s
-    before=$cpu_s
+    before=$cpu_s start=$SECONDS
     OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive "$bin/$h" "${args[@]}" -max_total_time="$piece" "$w/corpus" \
       >>"$w/fuzz.log" 2>&1
     rc=$?
     children_cpu_s
-    used=$((used + cpu_s - before))
-    ((cpu_s > before)) || [[ ${PFW_FUZZ_MEASURE:-wall} != cpu ]] || { echo "fuzz.sh: $h took no CPU time" >&2; break; }
-    [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]] && ((rc == 0 && used < secs)) && [[ -z $(ls -A "$w/artifacts") ]] || break
+    if [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]]; then
+      ((cpu_s > before)) || { echo "fuzz.sh: $h took no CPU time" >&2; break; }
+      used=$((used + cpu_s - before))
+    else
+      used=$((used + (SECONDS - start > 0 ? SECONDS - start : 1)))
+    fi
+    if ((rc != 0)) && [[ ${PFW_FUZZ_PAST_HDF5:-0} == 1 ]]; then
+      for a in "$w"/artifacts/*; do
+        [[ -e $a ]] || continue
+        where=$(where_it_fails "$h" "$a" "$w/fuzz.log")
+        if [[ $where == libhdf5 ]]; then
+          mv "$a" "$w/libhdf5/"
+          upstream=$((upstream + 1))
+        else
+          echo "fuzz.sh: $(basename "$a") fails at: $where" >>"$w/fuzz.log"
+        fi
+      done
+      [[ -z $(ls -A "$w/artifacts") ]] && rc=0  # only libhdf5's: go on
+    fi
+    ((rc == 0 && used < secs)) && [[ -z $(ls -A "$w/artifacts") ]] || break
   done
-  [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]] || used=$secs
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$w/fuzz.log" | awk '{n += $1} END {print n}')
   last=$(grep -E '^#[0-9]+.*cov: ' "$w/fuzz.log" | tail -1)
   cov=$(sed -nE 's/.*cov: ([0-9]+).*/\1/p' <<<"$last")
   ft=$(sed -nE 's/.*ft: ([0-9]+).*/\1/p' <<<"$last")
   result=ok
+  ((upstream)) && result="ok ($upstream failures inside libhdf5, $(ls "$w/libhdf5" | wc -l) inputs: $w/libhdf5)"
   if ((rc != 0)) || [[ -n $(ls -A "$w/artifacts") ]]; then
     result="FINDING (exit $rc)"
     failed+=("$h")
