@@ -22,7 +22,11 @@
 # <work>/libhdf5/ and counted, and the fuzzer starts again over the same
 # corpus until it has had its seconds; any other failure is a finding: for
 # fuzz_record_h5. libFuzzer's -fork mode would go on by itself, but it
-# keeps a leak as an empty input).
+# keeps a leak as an empty input), PFW_FUZZ_CONTINUE=1 (go on from the
+# corpus that an earlier run left in <work>, not from the seeds).
+# libFuzzer's slow-unit reports (an input that took over 10 s, which a
+# starved machine gives) are put aside in <work>/slow/ with the time each
+# takes replayed; a hang is a timeout, a finding.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
@@ -113,9 +117,14 @@ for h in "${harnesses[@]}"; do
     exit 2
   fi
   w=$work/$h
-  rm -rf "$w"
-  mkdir -p "$w/corpus" "$w/artifacts"
-  cp tests/fuzz/corpus/"$h"/* "$w/corpus/" 2>/dev/null || true
+  if [[ ${PFW_FUZZ_CONTINUE:-0} == 1 && -d $w/corpus ]]; then
+    rm -rf "$w/artifacts"
+  else
+    rm -rf "$w"
+    mkdir -p "$w/corpus"
+    cp tests/fuzz/corpus/"$h"/* "$w/corpus/" 2>/dev/null || true
+  fi
+  mkdir -p "$w/artifacts" "$w/slow"
   args=(-rss_limit_mb="$rss" -print_final_stats=1 -artifact_prefix="$PWD/$w/artifacts/")
   case $h in
     fuzz_sweep_file) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-60}" -dict=tests/fuzz/yaml.dict) ;;
@@ -140,6 +149,13 @@ for h in "${harnesses[@]}"; do
     else
       used=$((used + (SECONDS - start > 0 ? SECONDS - start : 1)))
     fi
+    for a in "$w"/artifacts/slow-unit-*; do  # slow, not failed: put aside with its replay's time
+      [[ -e $a ]] || continue
+      t0=$SECONDS
+      OMP_NUM_THREADS=1 timeout 300 "$bin/$h" "$a" >/dev/null 2>&1
+      echo "fuzz.sh: $(basename "$a") replays in about $((SECONDS - t0)) s" >>"$w/fuzz.log"
+      mv "$a" "$w/slow/"
+    done
     if ((rc != 0)) && [[ ${PFW_FUZZ_PAST_HDF5:-0} == 1 ]]; then
       for a in "$w"/artifacts/*; do
         [[ -e $a ]] || continue
@@ -161,6 +177,8 @@ for h in "${harnesses[@]}"; do
   ft=$(sed -nE 's/.*ft: ([0-9]+).*/\1/p' <<<"$last")
   result=ok
   ((upstream)) && result="ok ($upstream failures inside libhdf5, $(ls "$w/libhdf5" | wc -l) inputs: $w/libhdf5)"
+  slow=$(ls "$w/slow" | wc -l)
+  ((slow)) && result="$result; $slow slow-unit reports, their replay times in $w/fuzz.log"
   if ((rc != 0)) || [[ -n $(ls -A "$w/artifacts") ]]; then
     result="FINDING (exit $rc)"
     failed+=("$h")
