@@ -124,7 +124,7 @@ for h in "${harnesses[@]}"; do
     mkdir -p "$w/corpus"
     cp tests/fuzz/corpus/"$h"/* "$w/corpus/" 2>/dev/null || true
   fi
-  mkdir -p "$w/artifacts" "$w/slow"
+  mkdir -p "$w/artifacts" "$w/slow" "$w/libhdf5"
   args=(-rss_limit_mb="$rss" -print_final_stats=1 -artifact_prefix="$PWD/$w/artifacts/")
   case $h in
     fuzz_sweep_file) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-60}" -dict=tests/fuzz/yaml.dict) ;;
@@ -132,7 +132,6 @@ for h in "${harnesses[@]}"; do
     *) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}") ;;
   esac
   used=0 upstream=0
-  mkdir -p "$w/libhdf5"
   : >"$w/fuzz.log"
   while :; do
     piece=$((secs - used))

@@ -306,7 +306,7 @@ namespace {
 // Copies every attribute of `from` onto `to` (types and shapes as they are).
 void copy_attributes(hid_t from, hid_t to) {
   H5O_info_t oi;
-  check(H5Oget_info2(from, &oi, H5O_INFO_NUM_ATTRS), "count the root's attributes");
+  check(H5Oget_info2(from, &oi, H5O_INFO_NUM_ATTRS), "count an object's attributes");
   for (hsize_t i = 0; i < oi.num_attrs; ++i) {
     Handle a(check(H5Aopen_by_idx(from, ".", H5_INDEX_NAME, H5_ITER_INC, i, H5P_DEFAULT, H5P_DEFAULT), "open an attribute"),
              H5Aclose);

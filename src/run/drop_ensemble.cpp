@@ -72,7 +72,7 @@ SpunUp spun_up_state(const wheel::WheelRunConfig& cfg, const std::filesystem::pa
       return out;
     }
     drop.step();
-    progress.update(drop.time_s(), drop.sim().steps_done(), cfg.drop.spin_max_s, /*end_is_bound=*/true);
+    progress.update(drop.time_s(), drop.sim().steps_done(), drop.max_hold_end_s(), /*end_is_bound=*/true);
   }
   progress.finish();
   state::Writer w;

@@ -104,7 +104,7 @@ public:
     const double rev_s = wheel::steady_window_s(cfg.drop);
     sample_every_s_ = rev_s * cfg.drop.charge_sample_deg / 360.0;
     window_s_ = rev_s * cfg.drop.charge_revolutions;
-    end_s_ = cfg.drop.spin_max_s + rev_s + window_s_ + sample_every_s_;  // a spin run's, at most (the hold's last window too)
+    end_s_ = drop.max_hold_end_s() + window_s_ + sample_every_s_;  // a spin run's, at most
     const std::size_t n_probe = cfg.drop.radius_probe_angles_deg.size();
     const io::RunWriter::Column phase{"phase", 0, true, kPhaseCodes};
     sensors_ = w.add_table("sensors", {{"time_s"}, {"accel_arm_mps2"}, {"accel_record_mps2"}, {"accel_centre_mps2"},

@@ -86,11 +86,15 @@ RollingDrop::RollingDrop(const WheelRunConfig& cfg)
   sample_sensors();
 }
 
+double RollingDrop::max_hold_end_s() const {
+  // The hold ends at the end of a steady-test window: at the latest the first past spin_max_s.
+  return release_at_s_ >= 0.0 ? release_at_s_ : cfg_.drop.spin_max_s + window_s_;
+}
+
 double RollingDrop::max_time_s() const {
   const DropConfig& d = cfg_.drop;
   switch (phase_) {
-    case DropPhase::hold:  // the hold ends at the end of a steady-test window, at the latest the first past spin_max_s
-      return (release_at_s_ >= 0.0 ? release_at_s_ : d.spin_max_s + window_s_) + d.max_fall_s + d.after_impact_s;
+    case DropPhase::hold: return max_hold_end_s() + d.max_fall_s + d.after_impact_s;
     case DropPhase::fall: return release_s_ + d.max_fall_s + d.after_impact_s;
     case DropPhase::contact:
     case DropPhase::done: return impact_s_ + d.after_impact_s;

@@ -98,10 +98,12 @@ public:
   bool done() const { return phase_ == DropPhase::done; }
   DropPhase phase() const { return phase_; }
   double time_s() const { return sim().time_s(); }
+  // Simulated time the hold ends at, at the latest (an ensemble drop's
+  // release time, or the first steady-test window's end past spin_max_s).
+  double max_hold_end_s() const;
   // Simulated time the sequence will reach at most, as far as it is known
-  // now (for progress and ETA): the longest hold (to the first steady-test
-  // window's end past spin_max_s) and fall, then the release plus the
-  // longest fall, then the impact plus after_impact_s (exact).
+  // now (for progress and ETA): the longest hold and fall, then the release
+  // plus the longest fall, then the impact plus after_impact_s (exact).
   double max_time_s() const;
   // Whether max_time_s() is still a bound (before the impact), not the end.
   bool max_time_is_bound() const { return phase_ == DropPhase::hold || phase_ == DropPhase::fall; }
