@@ -61,18 +61,20 @@ else
   done
 fi
 
-# cpu_s: the CPU seconds (user + system) of this shell's finished children
-# so far. `times` runs in this shell: in a command substitution's subshell it
-# would count that subshell's children, none.
+# cpu_ms: the CPU milliseconds (user + system) of this shell's finished
+# children so far (milliseconds: a piece that fails inside libhdf5 at once
+# takes well under a second). `times` runs in this shell: in a command
+# substitution's subshell it would count that subshell's children, none.
 times_file=$(mktemp)
 trap 'rm -f "$times_file"' EXIT
-children_cpu_s() {
+children_cpu_ms() {
   local lines
   times >"$times_file"
   mapfile -t lines <"$times_file"  # "0m12.345s 0m1.234s" (the children's line is the second)
-  cpu_s=0
-  [[ ${lines[1]:-} =~ ^([0-9]+)m([0-9]+)\.[0-9]+s\ ([0-9]+)m([0-9]+)\.[0-9]+s$ ]] || return 0
-  cpu_s=$((10#${BASH_REMATCH[1]} * 60 + 10#${BASH_REMATCH[2]} + 10#${BASH_REMATCH[3]} * 60 + 10#${BASH_REMATCH[4]}))
+  cpu_ms=0
+  [[ ${lines[1]:-} =~ ^([0-9]+)m([0-9]+)\.([0-9]{3})s\ ([0-9]+)m([0-9]+)\.([0-9]{3})s$ ]] || return 0
+  local r=("${BASH_REMATCH[@]}")
+  cpu_ms=$(((10#${r[1]} * 60 + 10#${r[2]}) * 1000 + 10#${r[3]} + (10#${r[4]} * 60 + 10#${r[5]}) * 1000 + 10#${r[6]}))
 }
 
 # Where an input the fuzzer kept fails: "libhdf5" when the first frame of
@@ -131,20 +133,21 @@ for h in "${harnesses[@]}"; do
     fuzz_scene_config | fuzz_wheel_config) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}" -dict=tests/fuzz/yaml.dict) ;;
     *) args+=(-timeout="${PFW_FUZZ_TIMEOUT:-30}") ;;
   esac
-  used=0 upstream=0
+  used=0 used_ms=0 upstream=0
   : >"$w/fuzz.log"
   while :; do
     piece=$((secs - used))
     [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]] && ((piece > 600)) && piece=600
-    children_cpu_s
-    before=$cpu_s start=$SECONDS
+    children_cpu_ms
+    before=$cpu_ms start=$SECONDS
     OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive "$bin/$h" "${args[@]}" -max_total_time="$piece" "$w/corpus" \
       >>"$w/fuzz.log" 2>&1
     rc=$?
-    children_cpu_s
+    children_cpu_ms
     if [[ ${PFW_FUZZ_MEASURE:-wall} == cpu ]]; then
-      ((cpu_s > before)) || { echo "fuzz.sh: $h took no CPU time" >&2; break; }
-      used=$((used + cpu_s - before))
+      ((cpu_ms > before)) || { echo "fuzz.sh: $h took no CPU time" >&2; break; }
+      used_ms=$((used_ms + cpu_ms - before))
+      used=$((used_ms / 1000))
     else
       used=$((used + (SECONDS - start > 0 ? SECONDS - start : 1)))
     fi
