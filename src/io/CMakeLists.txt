@@ -3,6 +3,7 @@ add_library(pfw_io STATIC
   config_load.cpp
   stl_reader.cpp
   lammps_data.cpp
+  h5_journal.cpp
   run_writer.cpp
   checkpoint.cpp
   record_h5.cpp

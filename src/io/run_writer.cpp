@@ -17,6 +17,7 @@
 #include "common/input_error.hpp"
 #include "common/state_archive.hpp"
 #include "io/checkpoint.hpp"
+#include "io/h5_journal.hpp"
 #include "io/h5_util.hpp"
 
 namespace pfw::io {
@@ -53,14 +54,17 @@ static_assert(sizeof(EnergyLedger) == std::size(kEnergyFields) * sizeof(double),
 // for short runs and few enough chunks for long ones.
 constexpr hsize_t kSeriesChunkRows = 1024;
 
-// File access for a run's file: the metadata cache never evicts, so the
-// file's metadata reaches the disk only at a flush (every snapshot and
-// checkpoint) and whole; between flushes the file on disk stays as the last
-// flush left it but for raw data written past it. A kill -9 then leaves a
-// file that opens with everything up to its last flush (docs/reliability.md).
-// HDF5 allows evictions off only with the cache's automatic resizing off.
+// File access for a run's file: through the journalled driver
+// (io/h5_journal.hpp), so that the file on disk is always as one flush
+// (every snapshot and checkpoint) left it, and a kill -9 at any moment leaves
+// a file that opens with everything up to its last flush
+// (docs/reliability.md). The metadata cache never evicts, so that the
+// metadata goes to the driver at the flushes only and the pages it keeps in
+// memory between two flushes are the raw data and little else. HDF5 allows
+// evictions off only with the cache's automatic resizing off.
 Handle run_file_access() {
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create file access list"), H5Pclose);
+  set_journal_driver(fapl.get());
   H5AC_cache_config_t mdc;
   mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
   check(H5Pget_mdc_config(fapl.get(), &mdc), "read the metadata cache config");
@@ -70,6 +74,15 @@ Handle run_file_access() {
   mdc.decr_mode = H5C_decr__off;
   check(H5Pset_mdc_config(fapl.get(), &mdc), "set the metadata cache config");
   return fapl;
+}
+
+// Closes a run's file. The close commits what HDF5 writes in it; a commit
+// that fails there (a full disk) leaves the file as its last flush left it,
+// and is an output error, not a file presented as closed.
+void close_run_file(Handle& file) {
+  take_close_failure();
+  file.reset();
+  if (const std::string why = take_close_failure(); !why.empty()) throw OutputError("HDF5: cannot close " + why);
 }
 
 // A resumed run's writer opens what the run created before (existing = true).
@@ -275,9 +288,11 @@ private:
 }  // namespace
 
 namespace {
-// Stops before a write that would not fit: HDF5 1.10 has no journal, and a
-// write that fails half way (a full disk, the file size limit) can leave
-// run.h5.partial's metadata half updated, past repair by a resume. Checked
+// Stops before a write that would not fit, with a message that says so. A
+// flush that fails half way (a full disk, the file size limit) leaves the
+// file as the flush before left it, or a whole journal that the resume
+// replays once there is room (io/h5_journal.hpp); a clean stop before it is
+// still the clearer error. Checked
 // before every snapshot against the free space of the folder and the
 // process's file size limit, with room for the snapshot written raw (the
 // most it can take) and a margin of 4 MiB for the series and the metadata.
@@ -511,7 +526,7 @@ void RunWriter::Impl::flush_and_bound_cache(const std::string& what) {
   for (Series* x : open) x->close();
   series_group.reset();
   snapshots_group.reset();
-  file.reset();
+  close_run_file(file);
   const Handle fapl = run_file_access();
   file = Handle(check(H5Fopen(partial.c_str(), H5F_ACC_RDWR, fapl.get()), "reopen " + partial.string()), H5Fclose);
   for (Series* x : open) x->reopen(file.get());
@@ -650,6 +665,10 @@ RunWriter::RunWriter(ResumeTag, const std::filesystem::path& out_dir, const std:
   if (!std::filesystem::exists(m.partial) && std::filesystem::exists(m.final_h5))
     std::filesystem::rename(m.final_h5, m.partial);
   for (const char* stale : {"run.h5", "run.xdmf", "summary.json"}) std::filesystem::remove(out_dir / stale);
+  // A run killed inside a flush left the flush in the partial file's
+  // journal: replayed if whole, else dropped (the file is then as the flush
+  // before left it). Either way the file is whole before it is read.
+  recover_journal(m.partial);
   // The file the checkpoint's addresses are in: the partial file, or the one
   // an earlier resume rebuilt it from, when that resume was stopped before
   // its first checkpoint (discard_resume_source).
@@ -913,7 +932,7 @@ void RunWriter::finish(const RunSummary& s) {
   m.series_group.reset();
   m.snapshots_group.reset();
   check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush " + m.partial.string());
-  m.file.reset();
+  close_run_file(m.file);
   m.finished = true;
   std::filesystem::rename(m.partial, m.final_h5);
 
