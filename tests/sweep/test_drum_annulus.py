@@ -7,12 +7,14 @@ A small bed (600 spheres, 9 % of the annulus' 6,502) keeps each run to seconds.
 """
 import math
 import os
+import shutil
 import signal
 import subprocess
 import time
 
 import h5py
 import numpy as np
+import pytest
 
 from pfw_runs import ENV, PFWHEEL, SRC, run, summary
 
@@ -108,10 +110,23 @@ def test_stopped_and_resumed_inside_the_window_measures_the_same(tmp_path):
     run(*common, "--out", whole)
     wall = time.time() - t0
     out = str(tmp_path / "stopped")
-    p = subprocess.Popen([PFWHEEL, "run", *common, "--out", out], env=ENV)
-    time.sleep(0.8 * wall)  # the window is the last 2 of 4 revolutions after the settle
-    p.send_signal(signal.SIGTERM)
-    assert p.wait(timeout=120) == 130
+    # The window is the last 2 of 4 revolutions after the settle: a stop at
+    # 0.8 of the whole run's wall time falls in it. On a machine that got
+    # faster since (the whole run shared the cores with other tests), the run
+    # can finish first; then it is stopped again, earlier.
+    delay_s = 0.8 * wall
+    for _ in range(4):
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.Popen([PFWHEEL, "run", *common, "--out", out], env=ENV)
+        time.sleep(delay_s)
+        p.send_signal(signal.SIGTERM)
+        rc = p.wait(timeout=120)
+        if rc == 130:
+            break
+        assert rc == 0, rc  # finished before the signal
+        delay_s *= 0.6
+    else:
+        pytest.fail("the run finished before each of four SIGTERMs")
     run("--resume", out, "--threads", "1", "--quiet")
     assert summary(out)["charge"] == summary(whole)["charge"]
 
