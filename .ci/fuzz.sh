@@ -100,7 +100,10 @@ where_it_fails() {
     /==[0-9]+==ERROR|ERROR: libFuzzer|==pfw-fuzz==/ { block = "" }
     { block = block $0 "\n" }
     index($0, "Test unit written to") && index($0, name) { printf "%s", block; exit }' "$log")
-  if [[ $report == *"#0 "* ]]; then
+  # An out-of-memory report by resident size ("used: N Mb") shows the heap's
+  # largest live blocks, not what grew: the input is replayed, which reports
+  # the allocation that went past the limit.
+  if [[ $report == *"#0 "* && $report != *"out-of-memory (used:"* ]]; then
     first_frame <<<"$report"
   else
     first_frame < <(OMP_NUM_THREADS=1 timeout 300 "$bin/$harness" -timeout=30 -rss_limit_mb="$rss" "$input" 2>&1)
