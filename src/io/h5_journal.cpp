@@ -317,8 +317,11 @@ herr_t drv_close(H5FD_t* file) {
   JournalFile* f = as_file(file);
   if (f->journal_fd >= 0) {
     std::string failure;
+    const bool failed_before = f->failed;
     if (!commit(*f))
-      failure = std::string(f->failed ? "the file's last commit failed: " : "") + std::strerror(errno);
+      failure = failed_before ? std::string("an earlier flush failed, so the close wrote nothing (the journal is "
+                                            "replayed or dropped at the next open)")
+                              : std::string("the close's commit failed: ") + std::strerror(errno);
     else if (f->owns_journal && g_disk.unlink(f->journal_name.c_str()) != 0 && errno != ENOENT)
       failure = "cannot remove the journal " + f->journal_name + ": " + std::strerror(errno);
     ::close(f->journal_fd);
