@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "common/atomic_file.hpp"
+#include "common/fnv1a.hpp"
 #include "common/input_error.hpp"
 #include "common/state_archive.hpp"
 #include "pfw/version.hpp"
@@ -22,14 +23,6 @@ namespace {
 constexpr char kMagic[] = "pfwheel checkpoint\n";
 constexpr std::uint32_t kFormat = 1;
 
-std::uint64_t fnv1a64(std::string_view s) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 // A reader of the head only (peek_checkpoint) stops after the first fields.
 struct HeadReader : state::Reader {

@@ -13,10 +13,12 @@
 #include <mutex>
 #include <new>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "common/atomic_file.hpp"
+#include "common/fnv1a.hpp"
 #include "common/output_error.hpp"
 
 namespace pfw::io::h5 {
@@ -38,9 +40,7 @@ testing::DiskCalls posix_calls() { return {::pwrite, ::ftruncate, ::fdatasync, :
 testing::DiskCalls g_disk = posix_calls();
 
 std::uint64_t fnv1a(const unsigned char* p, std::size_t n) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
+  return fnv1a64(std::string_view(reinterpret_cast<const char*>(p), n));
 }
 void put_u64(std::vector<unsigned char>& out, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
@@ -282,10 +282,7 @@ H5FD_t* drv_open(const char* name, unsigned flags, hid_t, haddr_t) {
       push_error(__func__, H5E_CANTOPENFILE, "unable to create the journal " + journal, err);
       return nullptr;
     }
-    try {
-      sync_folder_of(journal);  // the journal's name must survive a power loss with its bytes
-    } catch (...) {
-    }
+    sync_folder_of(journal);  // the journal's name must survive a power loss with its bytes
   }
   auto* f = new (std::nothrow) JournalFile;
   if (!f) {
