@@ -21,14 +21,9 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/contact_law_isa.hpp"
 #include "core/simulation.hpp"
 #include "pfw/kernels/contact_law.hpp"
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#define PFW_HAVE_AVX2_PATH 1
-#else
-#define PFW_HAVE_AVX2_PATH 0
-#endif
 
 namespace pfw {
 
@@ -126,31 +121,17 @@ __attribute__((target("avx2"))) void law_avx2(const ParticleArrays& p, const Mat
 
 using LawFn = void (*)(const ParticleArrays&, const MaterialTable&, double, Batch& __restrict);
 
-// The copy a setting runs on this CPU.
-enum class Isa { scalar, baseline, avx2 };
-Isa isa_for(ContactLawVectors v) {
-  switch (v) {
-    case ContactLawVectors::scalar: return Isa::scalar;
-    case ContactLawVectors::baseline: return Isa::baseline;
-    case ContactLawVectors::widest: break;
-  }
-#if PFW_HAVE_AVX2_PATH
-  if (__builtin_cpu_supports("avx2")) return Isa::avx2;
-#endif
-  return Isa::baseline;
-}
-
 template <bool kRolling, bool kPeriodic>
 LawFn law_for(ContactLawVectors v) {
-  switch (isa_for(v)) {
-    case Isa::scalar: return &law_scalar<kRolling, kPeriodic>;
-    case Isa::baseline: return &law_baseline<kRolling, kPeriodic>;
-    case Isa::avx2: break;
+  switch (contact_law_isa_for(v)) {
+    case ContactLawIsa::scalar: return &law_scalar<kRolling, kPeriodic>;
+    case ContactLawIsa::baseline: return &law_baseline<kRolling, kPeriodic>;
+    case ContactLawIsa::avx2: break;
   }
 #if PFW_HAVE_AVX2_PATH
   return &law_avx2<kRolling, kPeriodic>;
 #else
-  return &law_baseline<kRolling, kPeriodic>;  // not reached: no AVX2 copy, isa_for never says avx2
+  return &law_baseline<kRolling, kPeriodic>;  // not reached: no AVX2 copy, contact_law_isa_for never says avx2
 #endif
 }
 template <bool kRolling>
@@ -160,10 +141,10 @@ LawFn law_for(ContactLawVectors v, bool periodic) {
 }  // namespace
 
 const char* Simulation::contact_law_isa() const {
-  switch (isa_for(p_.contact_law_vectors)) {
-    case Isa::scalar: return "scalar";
-    case Isa::baseline: return "baseline";
-    case Isa::avx2: break;
+  switch (contact_law_isa_for(p_.contact_law_vectors)) {
+    case ContactLawIsa::scalar: return "scalar";
+    case ContactLawIsa::baseline: return "baseline";
+    case ContactLawIsa::avx2: break;
   }
   return "avx2";
 }

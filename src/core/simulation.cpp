@@ -7,15 +7,12 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "core/scratch_array.hpp"
 #include "pfw/kernels/integrator.hpp"
 
 namespace pfw {
 
 namespace {
-constexpr std::size_t kParticleBlock = 256;  // fixed block size: reductions in block order are thread-count independent
 constexpr std::size_t kParallelMin = Simulation::kParallelMinParticles;
-constexpr std::size_t kWallPrefetchAhead = 8;  // particles
 // The instability guard's bound on a contact's overlap between spheres, over
 // the smaller radius: a whole radius, the smaller sphere's centre at the
 // other's surface, where no contact law means anything and the spheres are
@@ -471,136 +468,6 @@ void Simulation::rebuild() {
   for (std::size_t wi = 0; wi < walls_.size(); ++wi)
     if (walls_[wi].kind == WallKind::mesh) mesh_build_vertices_[wi] = walls_[wi].vertices_m;
   ++builds_;
-}
-
-void Simulation::particle_pass(bool kick) {
-  Particles& q = parts_;
-  const std::size_t n = q.size();
-  const std::size_t nb = block_count(n, kParticleBlock);
-  const std::size_t nw = walls_.size();
-  part_block_sums_.assign(nb, Sums{});
-  part_block_loads_.assign(nb * nw, WallLoad{});
-  part_block_mesh_forces_.resize(nb);
-  const double dt = p_.step_s;
-  const k::Vec3 grav = p_.gravity_mps2;
-  part_balance_.run(nb, n >= kParallelMin, [&](std::size_t b) {
-    Sums s;
-    WallLoad* loads = part_block_loads_.data() + b * nw;
-    std::vector<MeshForce>& mesh_forces = part_block_mesh_forces_[b];
-    mesh_forces.clear();
-    const std::size_t i1 = std::min(n, (b + 1) * kParticleBlock);
-    for (std::size_t i = b * kParticleBlock; i < i1; ++i) {
-      // The wall history of the few particles at a wall is scattered through
-      // a large array: ask for it a few particles ahead, within this block
-      // (the next block's flags may be written by another thread meanwhile:
-      // a data race, if a harmless one, that ThreadSanitizer reported).
-      if (i + kWallPrefetchAhead < i1 && wall_slots_used_[i + kWallPrefetchAhead]) {
-        const char* ahead = reinterpret_cast<const char*>(wall_slots_.data() + (i + kWallPrefetchAhead) * kWallSlots);
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + 64);
-      }
-      const double m = q.mass_kg[i];
-      k::Vec3 f = m * grav + k::Vec3{q.ext_fx_n[i], q.ext_fy_n[i], q.ext_fz_n[i]}, t{};
-      // Its contacts as i (summed by the pair pass), then as j in ascending
-      // pair order (the pairs that do not touch hold zeros: adding them
-      // leaves every bit as it was, and a test would cost more).
-      f += pair_sum_force_[i];
-      t += pair_sum_torque_[i];
-      for (std::uint32_t e = jfirst_[i]; e < jfirst_[i + 1]; ++e) {
-        f -= jside_[e].force_on_i_n;
-        t += jside_[e].torque_on_j_nm;
-      }
-      if (nw > 0) wall_forces(i, f, t, s, loads, mesh_forces);
-      q.fx_n[i] = f.x; q.fy_n[i] = f.y; q.fz_n[i] = f.z;
-      q.tx_nm[i] = t.x; q.ty_nm[i] = t.y; q.tz_nm[i] = t.z;
-      if (kick) {
-        const double im = q.inv_mass_per_kg[i], ii = q.inv_inertia_per_kg_m2[i];
-        q.vx_mps[i] = k::half_kick(q.vx_mps[i], f.x * im, dt);
-        q.vy_mps[i] = k::half_kick(q.vy_mps[i], f.y * im, dt);
-        q.vz_mps[i] = k::half_kick(q.vz_mps[i], f.z * im, dt);
-        q.wx_radps[i] = k::half_kick(q.wx_radps[i], t.x * ii, dt);
-        q.wy_radps[i] = k::half_kick(q.wy_radps[i], t.y * ii, dt);
-        q.wz_radps[i] = k::half_kick(q.wz_radps[i], t.z * ii, dt);
-      }
-    }
-    part_block_sums_[b] = s;
-  });
-}
-
-// Contacts of particle i with the walls: adds their force and torque to f
-// and t, their energies to s and their loads (on the walls) to loads.
-void Simulation::wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads,
-                             std::vector<MeshForce>& mesh_forces) {
-  const Particles& q = parts_;
-  const double m = q.mass_kg[i], r = q.radius_m[i], dt = p_.step_s;
-  const k::Vec3 p{q.x_m[i], q.y_m[i], q.z_m[i]};
-  WallSlot* slots = wall_slots_.data() + i * kWallSlots;
-  std::uint8_t& used = wall_slots_used_[i];  // a byte per particle: the slots are only read where used
-  if (!may_touch_a_wall(walls_, mesh_cand_, i, p, r)) {  // most particles
-    for (int h = 0; h < used; ++h) slots[h] = WallSlot{};  // forget the contacts that ended
-    used = 0;
-    return;
-  }
-  const k::Vec3 v{q.vx_mps[i], q.vy_mps[i], q.vz_mps[i]};
-  const k::Vec3 w{q.wx_radps[i], q.wy_radps[i], q.wz_radps[i]};
-  ScratchArray<WallHit, kWallSlots> hits;
-  const int nh = find_wall_contacts(walls_, mesh_cand_, i, p, r, hits.data(), kWallSlots);
-  ScratchArray<WallSlot, kWallSlots> next;
-  for (int h = 0; h < nh; ++h) {
-    const WallHit& hit = hits[h];
-    next[h] = WallSlot{};
-    next[h].wall = hit.wall;
-    next[h].element = hit.element;
-    for (int o = 0; o < used; ++o)
-      if (slots[o].wall == hit.wall && slots[o].element == hit.element) {
-        next[h].history = slots[o].history;
-        next[h].rolling = slots[o].rolling;
-        break;
-      }
-    const Wall& wall = walls_[static_cast<std::size_t>(hit.wall)];
-    s.overlap(hit.geom.overlap_m / r);
-    const double lever = r - 0.5 * hit.geom.overlap_m;
-    const k::Vec3 cpt = k::contact_point(p, r, hit.geom);
-    // The wall's own surface point under the sphere moves the contact: a
-    // deformable mesh knows its velocity only on its surface (barycentric),
-    // and a rigid wall's field, taken there too, gives the same number.
-    const k::Vec3 on_wall = p - (r - hit.geom.overlap_m) * hit.geom.normal;
-    std::array<double, 3> wgt{};
-    double m_eff = m;  // against an infinitely heavy wall
-    if (wall.deformable) {
-      const auto& tri = wall.triangles[static_cast<std::size_t>(hit.element)];
-      wgt = barycentric_weights(on_wall, wall.vertices_m[static_cast<std::size_t>(tri[0])],
-                                wall.vertices_m[static_cast<std::size_t>(tri[1])],
-                                wall.vertices_m[static_cast<std::size_t>(tri[2])]);
-      if (!wall.vertex_inverse_mass_per_kg.empty()) {
-        double inv_point = 0.0;  // 1 / (the mesh point's apparent mass)
-        for (int c = 0; c < 3; ++c)
-          inv_point += wgt[static_cast<std::size_t>(c)] * wgt[static_cast<std::size_t>(c)] *
-                       wall.vertex_inverse_mass_per_kg[static_cast<std::size_t>(tri[static_cast<std::size_t>(c)])];
-        m_eff = m / (1.0 + m * inv_point);
-      }
-    }
-    const k::Vec3 v_wall = wall.deformable ? wall.velocity_at_weights(hit.element, wgt) : wall.velocity_at(on_wall, hit.element);
-    const k::Vec3 v_rel = v - v_wall - lever * k::cross(w, hit.geom.normal);
-    const k::ContactCoeffs c = mats_.coeffs(q.species[i], wall.material, r, m_eff);
-    const k::ContactOut o = k::contact_response(hit.geom, v_rel, w - wall.motion.angular_velocity(), c,
-                                                next[h].history, &next[h].rolling, dt);
-    f += o.force_n;
-    t += -lever * k::cross(hit.geom.normal, o.force_tangential_n) + o.rolling_torque_nm;
-    WallLoad& L = loads[hit.wall];
-    const k::Vec3 rel = cpt - wall.motion.axis_point_m;
-    const k::Vec3 tw = k::cross(rel, -o.force_n) - o.rolling_torque_nm;
-    L.force_n[0] -= o.force_n.x; L.force_n[1] -= o.force_n.y; L.force_n[2] -= o.force_n.z;
-    L.torque_nm[0] += tw.x; L.torque_nm[1] += tw.y; L.torque_nm[2] += tw.z;
-    s.add(o);
-    s.work_walls += k::dot(o.force_n, v_wall) * dt + k::dot(o.rolling_torque_nm, wall.motion.angular_velocity()) * dt;
-    if (wall.deformable) {  // the force goes back to the triangle's vertices
-      mesh_forces.push_back(MeshForce{static_cast<std::uint32_t>(hit.wall), static_cast<std::uint32_t>(hit.element),
-                                      wgt, -1.0 * o.force_n});
-    }
-  }
-  for (int h = 0; h < std::max<int>(nh, used); ++h) slots[h] = h < nh ? next[h] : WallSlot{};
-  used = static_cast<std::uint8_t>(nh);
 }
 
 void Simulation::reduce() {

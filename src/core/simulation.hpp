@@ -64,6 +64,11 @@ struct StageTiming {
 // for timing.
 enum class ContactLawVectors { widest, baseline, scalar };
 
+// A batch of wall contacts on their way through the contact law
+// (particle_pass.cpp), and the copy of the law's loop that takes it.
+struct WallContactBatch;
+using WallLawFn = void (*)(const MaterialTable&, double, WallContactBatch& __restrict);
+
 struct SimulationParams {
   double step_s = 0;
   double skin_m = 0;
@@ -209,8 +214,10 @@ private:
   void choose_half_skins();
   void pair_forces();
   void particle_pass(bool kick);
-  void wall_forces(std::size_t i, k::Vec3& f, k::Vec3& t, Sums& s, WallLoad* loads,
-                   std::vector<MeshForce>& mesh_forces);
+  bool queue_wall_contacts(std::size_t i, k::Vec3 f, k::Vec3 t, WallContactBatch& bt);
+  void finish_wall_contacts(WallLawFn law, WallContactBatch& bt, Sums& s, WallLoad* loads,
+                            std::vector<MeshForce>& mesh_forces, bool kick);
+  void store_and_kick(std::size_t i, k::Vec3 f, k::Vec3 t, bool kick);
   FrameMap frame_map(std::size_t f) const;
   double mesh_displacement_m(std::size_t wall, std::size_t f, const FrameMap& m) const;
   void reduce();

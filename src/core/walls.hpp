@@ -44,10 +44,21 @@ struct Wall {
   // with their barycentric weights w_i (the inertia the contact force meets
   // there). Empty: the wall is infinitely heavy, as every rigid wall.
   std::vector<double> vertex_inverse_mass_per_kg;
+  // Mesh: each triangle's plane at the current vertices, refreshed before
+  // each force pass (update_triangle_planes). A sphere farther than its
+  // radius from a triangle's plane cannot touch the triangle: the contact
+  // search throws out most candidates by that test alone.
+  struct TrianglePlane {
+    k::Vec3 normal;       // unit (zero for a degenerate triangle: never excludes)
+    double offset_m = 0;  // normal . (a vertex)
+  };
+  std::vector<TrianglePlane> triangle_planes;
 
   // Updates the current pose: a prescribed motion to time t, a driven one as
   // last set; a deformable mesh keeps the vertices it was given.
   void place(double t_s);
+  // A mesh's triangle_planes from its current vertices (nothing for other walls).
+  void update_triangle_planes();
   // Velocity of the wall's material point at p on element `element` (a
   // deformable mesh interpolates its vertices' velocities).
   k::Vec3 velocity_at(k::Vec3 p, int element) const;
@@ -119,7 +130,8 @@ inline bool may_touch_a_wall(const std::vector<Wall>& walls, const MeshCandidate
 // All contacts of one particle with the walls, at most max_hits; edge and
 // vertex contacts on a mesh that coincide with a face contact or another
 // edge/vertex contact of the same particle are dropped so that a sphere
-// touching the seam of two triangles feels one contact, not two.
+// touching the seam of two triangles feels one contact, not two. A mesh's
+// triangle_planes must be those of its current vertices (or empty).
 int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& cand, std::size_t i,
                        k::Vec3 p, double r, WallHit* hits, int max_hits);
 

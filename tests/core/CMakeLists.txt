@@ -7,12 +7,13 @@ add_executable(pfw_core_tests
   test_neighbour.cpp
   test_block_balancer.cpp
   test_pair_pass.cpp
+  test_wall_pass.cpp
   test_guard.cpp
   test_periodic_drum.cpp)
 target_include_directories(pfw_core_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(pfw_core_tests PRIVATE pfw_core pfw_flags GTest::gtest_main)
 gtest_discover_tests(pfw_core_tests PROPERTIES LABELS "core;physics" DISCOVERY_TIMEOUT 60)
-# The pair pass's contact-law loop stays vectorised: check_vectorised.sh reads
+# The contact-law loops of the pair and wall passes stay vectorised: check_vectorised.sh reads
 # the object code (optimised GCC builds on x86-64, where the loop is compiled
 # for SSE2 and AVX2).
 find_program(PFW_OBJDUMP objdump)
