@@ -87,7 +87,9 @@ first_frame() {
   local line
   while IFS= read -r line; do
     [[ $line =~ ^\ +#[0-9]+\  ]] || continue
-    [[ $line =~ __interceptor_|\ in\ (malloc|calloc|realloc|free|operator\ new|operator\ delete)|__asan|__sanitizer|__ubsan|__lsan|fuzzer::|libc\.so|libstdc\+\+|libgcc_s ]] && continue
+    # (glibc's frames are named by its object or, with its debug symbols, by
+    # its sources: string/../sysdeps/x86_64/multiarch/memmove-....S)
+    [[ $line =~ __interceptor_|\ in\ (malloc|calloc|realloc|free|operator\ new|operator\ delete)|__asan|__sanitizer|__ubsan|__lsan|fuzzer::|libc\.so|\ (string|sysdeps|csu|stdlib|libio|malloc|nptl)/|libstdc\+\+|libgcc_s ]] && continue
     [[ $line == *libhdf5* ]] && { echo libhdf5; return; }
     echo "${line#"${line%%[![:space:]]*}"}"
     return

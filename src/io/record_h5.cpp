@@ -46,6 +46,18 @@ bool read_dataset(hid_t g, const char* name, std::vector<double>& v, const std::
   constexpr hsize_t kMaxSamples = 100'000'000;
   if (n > kMaxSamples)
     throw InputError(file, where + "/" + name, std::to_string(n), "more than 100000000 samples: not a drop record");
+  // A compact dataset keeps its values in its own header. One that holds
+  // fewer bytes than its shape needs is damaged, and libhdf5 1.10 reads it
+  // through a null pointer (found by fuzzing; h5py crashes on it too).
+  Handle dcpl{H5Dget_create_plist(ds.id), H5Pclose};
+  Handle ftype{H5Dget_type(ds.id), H5Tclose};
+  if (dcpl.id >= 0 && ftype.id >= 0 && H5Pget_layout(dcpl.id) == H5D_COMPACT) {
+    const hsize_t need = n * H5Tget_size(ftype.id), held = H5Dget_storage_size(ds.id);
+    if (held < need)
+      throw InputError(file, where + "/" + name, std::to_string(held) + " bytes",
+                       "a compact dataset of " + std::to_string(n) + " values needs " + std::to_string(need) +
+                           " bytes: the file is damaged");
+  }
   v.resize(std::size_t(n));
   if (H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw InputError(file, where + "/" + name, "", "cannot read as float64");

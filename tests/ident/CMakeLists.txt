@@ -31,6 +31,10 @@ pfw_identify_refuses(uneven ${_data}/bad_uneven.csv "line 5: value '0.007': time
 pfw_identify_refuses(nan ${_data}/bad_nan.csv "line 3: value 'nan': NaN or infinite value")
 # An HDF5 record claiming 2^40 samples (found by fuzzing): refused before any allocation.
 pfw_identify_refuses(huge_extent ${_data}/bad_huge_extent.h5:/record "more than 100000000 samples: not a drop record")
+# A compact dataset that holds no bytes (found by fuzzing): libhdf5 1.10 would
+# read it through a null pointer, and h5py crashes on it.
+pfw_identify_refuses(compact_no_data ${_data}/bad_compact_no_data.h5:/record
+                     "time_s.*value '0 bytes': a compact dataset of 40 values needs 320 bytes: the file is damaged")
 pfw_identify_refuses(inf ${_data}/bad_inf.csv "line 4: value '-inf': NaN or infinite value")
 pfw_identify_refuses(missing_column ${_data}/bad_missing_column.csv "line 2: .*missing column 'accel_mps2'")
 pfw_identify_refuses(cell_count ${_data}/bad_cell_count.csv "line 3: .*expected 2 cells")
