@@ -16,6 +16,7 @@ void register_diagnose(CLI::App& app, int& exit_code);
 void register_sweep(CLI::App& app, int& exit_code, const std::string& command_line);
 void register_compare(CLI::App& app, int& exit_code);
 void register_extend(CLI::App& app, int& exit_code, const std::string& command_line);
+void register_recover(CLI::App& app, int& exit_code);
 
 // argv as one line a POSIX shell reads back as the same words (shell_quote).
 std::string shell_words(int argc, const char* const* argv);

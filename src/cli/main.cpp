@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   pfw::cli::register_sweep(app, exit_code, command_line);
   pfw::cli::register_extend(app, exit_code, command_line);
   pfw::cli::register_compare(app, exit_code);
+  pfw::cli::register_recover(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

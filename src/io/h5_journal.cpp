@@ -481,7 +481,7 @@ JournalRecovery recover_journal(const std::filesystem::path& file) {
   // its own business.
   if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && !no_locks_here(errno)) {
     ::close(fd);
-    return JournalRecovery::nothing_to_do;
+    return JournalRecovery::in_use;
   }
   std::vector<unsigned char> j;
   bool read_ok = false;

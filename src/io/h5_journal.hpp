@@ -21,7 +21,8 @@
 //
 // The files are plain HDF5 files: h5py, ParaView and h5dump read them with
 // HDF5's own driver. Only a file killed in step 2 needs its journal replayed
-// first (`pfwheel run --resume` does; docs/reliability.md).
+// first (`pfwheel recover OUT` or `pfwheel run --resume OUT` does;
+// docs/reliability.md).
 #include <hdf5.h>
 #include <sys/types.h>
 
@@ -29,25 +30,14 @@
 #include <filesystem>
 #include <string>
 
+#include "io/journal_recovery.hpp"
+
 namespace pfw::io::h5 {
 
 inline constexpr std::size_t kJournalPageBytes = 4096;
 
 // Sets the file access list `fapl` to the journalled driver.
 void set_journal_driver(hid_t fapl);
-
-// FILE.journal: where the driver keeps the flush it is committing.
-std::filesystem::path journal_path_for(const std::filesystem::path& file);
-
-enum class JournalRecovery {
-  nothing_to_do,         // no journal, or an empty one
-  replayed,              // a whole journal: the file is now as that flush left it
-  discarded_incomplete,  // a journal killed while it was written: the file is as the flush before left it
-};
-// Brings `file` to its last committed flush (above). Throws OutputError,
-// naming the file, when a whole journal cannot be applied (the file is not
-// writable, or the disk is full); the journal is then kept.
-JournalRecovery recover_journal(const std::filesystem::path& file);
 
 // The failure of the last close through the driver whose commit did not go
 // through ("FILE: reason"), or "" when none; cleared by the call. A close

@@ -9,7 +9,9 @@ add_executable(pfw_io_tests
   test_h5_journal.cpp)
 # The tests read HDF5 back themselves; only tests and src/io see HDF5.
 target_link_libraries(pfw_io_tests PRIVATE pfw_io hdf5::hdf5 GTest::gtest_main)
-target_compile_definitions(pfw_io_tests PRIVATE PFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PFW_PYTHON="${PFW_PYTHON}")
+target_compile_definitions(pfw_io_tests PRIVATE PFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PFW_PYTHON="${PFW_PYTHON}"
+                                                PFW_PFWHEEL="$<TARGET_FILE:pfwheel>")  # pfwheel recover
+add_dependencies(pfw_io_tests pfwheel)
 gtest_discover_tests(pfw_io_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_PREFIX "io.")
 
 # The issue's malformed-config requirement, through the command line: each

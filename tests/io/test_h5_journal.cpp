@@ -8,12 +8,15 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
-
+#include <array>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -352,6 +355,47 @@ TEST(H5Journal, OpeningThroughTheDriverReplaysAndAnyDriverReadsTheFile) {
   ASSERT_GE(f, 0);
   H5Fclose(f);
   EXPECT_EQ(state_of(path), 2);  // HDF5's own driver, as h5py and ParaView read it
+}
+
+// `pfwheel recover OUT`: a run killed while a flush was being applied left
+// it in the journal, and HDF5's own driver (h5py, ParaView) reads the file
+// only once the command has replayed it. Run again, it has nothing to do;
+// while a live writer holds the file, it leaves the file alone.
+TEST(H5Journal, RecoverCommandReplaysTheJournalForOtherReaders) {
+  const auto dir = test::scratch_dir();
+  const auto path = dir / "run.h5.partial";
+  const std::vector<std::int64_t> calls = run_to(path, -1);
+  run_to(path, calls[0] + calls[1] / 2);  // the journal whole, half the file's pages applied
+  ASSERT_TRUE(std::filesystem::exists(journal_path_for(path)));
+  const auto recover = [&](int& rc) {
+    const std::string cmd = std::string(PFW_PFWHEEL) + " recover '" + dir.string() + "' 2>&1";
+    std::string out;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 512> buf{};
+    while (p && fgets(buf.data(), static_cast<int>(buf.size()), p)) out += buf.data();
+    rc = p ? pclose(p) : -1;  // the wait status
+    return out;
+  };
+  {  // a live writer's lock: nothing done
+    const int fd = ::open(path.c_str(), O_RDWR);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    int rc = -1;
+    EXPECT_NE(recover(rc).find("a running process is writing it; nothing done"), std::string::npos);
+    EXPECT_EQ(rc, 0);  // exit 0
+    ::close(fd);
+    EXPECT_TRUE(std::filesystem::exists(journal_path_for(path)));
+  }
+  int rc = -1;
+  EXPECT_NE(recover(rc).find("replayed its journal"), std::string::npos);
+  EXPECT_EQ(rc, 0);
+  EXPECT_FALSE(std::filesystem::exists(journal_path_for(path)));
+  EXPECT_EQ(state_of(path), 2);  // HDF5's own driver reads the last flush
+  EXPECT_NE(recover(rc).find("no journal to replay"), std::string::npos);
+  EXPECT_EQ(rc, 0);
+  std::filesystem::remove(path);  // a folder without the file: bad input, exit 2
+  EXPECT_NE(recover(rc).find("no run.h5.partial in this folder"), std::string::npos);
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
 }
 
 }  // namespace
