@@ -103,12 +103,15 @@ where_it_fails() {
     { block = block $0 "\n" }
     index($0, "Test unit written to") && index($0, name) { printf "%s", block; exit }' "$log")
   # An out-of-memory report by resident size ("used: N Mb") shows the heap's
-  # largest live blocks, not what grew: the input is replayed, which reports
-  # the allocation that went past the limit.
+  # largest live blocks, not what grew: the input is replayed with ASan
+  # refusing any one allocation past the limit, which reports the
+  # allocation's stack (libFuzzer's own malloc limit missed a 25 GB malloc
+  # inside libhdf5 on 2026-12-25).
   if [[ $report == *"#0 "* && $report != *"out-of-memory (used:"* ]]; then
     first_frame <<<"$report"
   else
-    first_frame < <(OMP_NUM_THREADS=1 timeout 300 "$bin/$harness" -timeout=30 -rss_limit_mb="$rss" "$input" 2>&1)
+    first_frame < <(ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=$rss" OMP_NUM_THREADS=1 \
+      timeout 300 "$bin/$harness" -timeout=30 -rss_limit_mb="$rss" "$input" 2>&1)
   fi
 }
 
