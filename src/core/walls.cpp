@@ -31,10 +31,10 @@ void Wall::update_triangle_planes() {
     const k::Vec3 a = vertices_m[static_cast<std::size_t>(triangles[t][0])];
     const k::Vec3 nrm = k::cross(vertices_m[static_cast<std::size_t>(triangles[t][1])] - a,
                                  vertices_m[static_cast<std::size_t>(triangles[t][2])] - a);
-    const double len = k::norm(nrm);
     TrianglePlane& pl = triangle_planes[t];
-    pl.normal = len > 0.0 ? (1.0 / len) * nrm : k::Vec3{};
-    pl.offset_m = k::dot(pl.normal, a);
+    pl.normal = nrm;
+    pl.offset_m3 = k::dot(nrm, a);
+    pl.normal2_m4 = k::norm2(nrm);
   }
 }
 
@@ -293,13 +293,14 @@ int find_wall_contacts(const std::vector<Wall>& walls, const MeshCandidates& can
   // exactly as the closest-point search would: the triangle is no nearer
   // than its plane. Measured on configs/rdt/small.yaml, 57 % of the
   // candidates go at this test.
-  const double slab = r + 1e-9 * r + 1e-12;
+  const double slab = r + 1e-9 * r + 1e-12, slab2 = slab * slab;
   for (std::uint32_t c = cand.start[i]; c < cand.start[i + 1] && nm < kMaxMesh; ++c) {
     const Wall& w = walls[cand.wall_and_tri_wall[c]];
     const std::uint32_t ti = cand.wall_and_tri_tri[c];
     if (ti < w.triangle_planes.size()) {
       const Wall::TrianglePlane& pl = w.triangle_planes[ti];
-      if (std::fabs(k::dot(p, pl.normal) - pl.offset_m) > slab) continue;
+      const double d = k::dot(p, pl.normal) - pl.offset_m3;  // the plane's distance times |normal|
+      if (d * d > slab2 * pl.normal2_m4) continue;
     }
     const auto& tri = w.triangles[ti];
     const k::TriangleGeom tg = k::sphere_triangle(p, r, w.vertices_m[static_cast<std::size_t>(tri[0])],

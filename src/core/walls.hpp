@@ -49,8 +49,9 @@ struct Wall {
   // radius from a triangle's plane cannot touch the triangle: the contact
   // search throws out most candidates by that test alone.
   struct TrianglePlane {
-    k::Vec3 normal;       // unit (zero for a degenerate triangle: never excludes)
-    double offset_m = 0;  // normal . (a vertex)
+    k::Vec3 normal;           // (b - a) x (c - a), not normalised (zero for a degenerate triangle: never excludes)
+    double offset_m3 = 0;     // normal . a
+    double normal2_m4 = 0;    // |normal|^2 (the test compares squares: no square root or division per triangle)
   };
   std::vector<TrianglePlane> triangle_planes;
 
