@@ -88,7 +88,10 @@ first_frame() {
   while IFS= read -r line; do
     [[ $line =~ ^\ +#[0-9]+\  ]] || continue
     # (glibc's frames are named by its object or, with its debug symbols, by
-    # its sources: string/../sysdeps/x86_64/multiarch/memmove-....S)
+    # its sources: string/../sysdeps/x86_64/multiarch/memmove-....S; a frame
+    # of the harness binary without a source line is the sanitizers' or
+    # libFuzzer's: ASan's strdup, say, whose caller is the one to blame)
+    [[ $line =~ \ \(/[^\)]*/tests/fuzz/fuzz_[a-z0-9_]+\+0x[0-9a-f]+\) ]] && continue
     [[ $line =~ __interceptor_|\ in\ (malloc|calloc|realloc|free|operator\ new|operator\ delete)|__asan|__sanitizer|__ubsan|__lsan|fuzzer::|libc\.so|\ (string|sysdeps|csu|stdlib|libio|malloc|nptl)/|libstdc\+\+|libgcc_s ]] && continue
     [[ $line == *libhdf5* ]] && { echo libhdf5; return; }
     echo "${line#"${line%%[![:space:]]*}"}"
