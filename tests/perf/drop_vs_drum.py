@@ -3,6 +3,7 @@
 
     /usr/bin/python3 tests/perf/drop_vs_drum.py [--reps N] [--config CONFIG]
                      [--threads T] [--pfwheel BIN] [--peers DIR] [--json]
+                     [--keep-records DIR]
 
 Alternates, REPS times: the drum benchmark (`pfwheel bench` on the peers'
 spun drum, 3,000 steps) and one whole drop test (`pfwheel run CONFIG`), both
@@ -10,7 +11,9 @@ on THREADS threads, and prints the medians of their particle-steps/s, the
 ratio of medians (issue 13's target: the full-scale drop at >= 70 % of the
 drum), the drop's wall time and stage split, and each drop's peak resident
 memory (its own, from wait4; the target: under 200 MB for the full wheel).
-A report, not a pass/fail: speed is never asserted in tests (the machine is noisy); it exits non-zero
+--keep-records DIR copies each drop's record.csv to DIR/record_N.csv, to
+check that a change which claims to change no physics gives the same record
+(compare the files but for their code_version line). A report, not a pass/fail: speed is never asserted in tests (the machine is noisy); it exits non-zero
 only when a run fails. ctest runs it under the label `long` on the reduced
 wheel (configs/rdt/small.yaml).
 """
@@ -49,6 +52,7 @@ def main():
     ap.add_argument("--peers", default=os.path.join(ROOT, "..", "shared", "peers"),
                     help="the peers' folder with spun_clean.data.gz (default ../shared/peers)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--keep-records", metavar="DIR", help="copy each drop's record.csv to DIR/record_N.csv")
     a = ap.parse_args()
     a.pfwheel, a.config = os.path.abspath(a.pfwheel), os.path.abspath(a.config)  # the drum runs in a scratch folder
     if not os.access(a.pfwheel, os.X_OK):
@@ -76,6 +80,9 @@ def main():
             if code != 0:
                 sys.exit(f"drop_vs_drum: drop test failed (exit {code}): {err}")
             rss.append(peak_mb)
+            if a.keep_records:
+                os.makedirs(a.keep_records, exist_ok=True)
+                shutil.copy(os.path.join(out, "record.csv"), os.path.join(a.keep_records, f"record_{rep + 1}.csv"))
             s = json.load(open(os.path.join(out, "summary.json")))
             drop.append(s["particle_steps_per_s"])
             walls.append(s["wall_seconds"])
