@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/batch_energies.hpp"
 #include "core/contact_law_isa.hpp"
 #include "core/simulation.hpp"
 #include "pfw/kernels/contact_law.hpp"
@@ -46,8 +47,7 @@ struct Batch {
   double tx[kBatch], ty[kBatch], tz[kBatch];     // rolling torque on i
   double nfx[kBatch], nfy[kBatch], nfz[kBatch];  // normal x tangential force
   double li[kBatch], lj[kBatch];                 // lever arms
-  double el_n[kBatch], el_t[kBatch], el_r[kBatch];
-  double di_n[kBatch], di_t[kBatch], di_f[kBatch], di_r[kBatch], w_st[kBatch];
+  BatchEnergies<kBatch> energy;
   double shift[kBatch];  // periodic: j's image is j + shift along the periodic axis
   double overlap_frac[kBatch];  // overlap over the smaller radius (the instability guard's)
 };
@@ -92,10 +92,7 @@ PFW_INLINE void contact_law_loop(const ParticleArrays& p, const MaterialTable& m
     bt.nfx[t] = nxf.x; bt.nfy[t] = nxf.y; bt.nfz[t] = nxf.z;
     bt.li[t] = li; bt.lj[t] = lj;
     bt.overlap_frac[t] = g.overlap_m / (ri < rj ? ri : rj);
-    bt.el_n[t] = o.elastic_normal_j; bt.el_t[t] = o.elastic_tangential_j; bt.el_r[t] = o.elastic_rolling_j;
-    bt.di_n[t] = o.dissipated_normal_j; bt.di_t[t] = o.dissipated_tangential_damping_j;
-    bt.di_f[t] = o.dissipated_friction_j; bt.di_r[t] = o.dissipated_rolling_j;
-    bt.w_st[t] = o.stiffness_work_j;
+    bt.energy.store(t, o);
   }
 }
 
@@ -194,12 +191,7 @@ void Simulation::pair_forces() {
         jside[jslot[kk]] = PairForce{f, -bt.lj[t] * nxf - rolling};
         hist[kk] = bt.hist[t];
         if (roll) roll[kk] = bt.roll[t];
-        k::ContactOut o;
-        o.elastic_normal_j = bt.el_n[t]; o.elastic_tangential_j = bt.el_t[t]; o.elastic_rolling_j = bt.el_r[t];
-        o.dissipated_normal_j = bt.di_n[t]; o.dissipated_tangential_damping_j = bt.di_t[t];
-        o.dissipated_friction_j = bt.di_f[t]; o.dissipated_rolling_j = bt.di_r[t];
-        o.stiffness_work_j = bt.w_st[t];
-        s.add(o);
+        s.add(bt.energy.contact(t));
         s.overlap(bt.overlap_frac[t]);
       }
       bt.n = 0;

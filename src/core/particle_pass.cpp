@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/batch_energies.hpp"
 #include "core/contact_law_isa.hpp"
 #include "core/scratch_array.hpp"
 #include "core/simulation.hpp"
@@ -57,8 +58,7 @@ struct WallContactBatch {
   double fx[kContacts], fy[kContacts], fz[kContacts];     // contact force on the sphere
   double nfx[kContacts], nfy[kContacts], nfz[kContacts];  // normal x tangential force
   double tx[kContacts], ty[kContacts], tz[kContacts];     // rolling torque on the sphere
-  double el_n[kContacts], el_t[kContacts], el_r[kContacts];
-  double di_n[kContacts], di_t[kContacts], di_f[kContacts], di_r[kContacts], w_st[kContacts];
+  BatchEnergies<kContacts> energy;
   // Per contact, for pass 3.
   int wall[kContacts], element[kContacts];
   double lever[kContacts];
@@ -84,10 +84,7 @@ PFW_INLINE void wall_law_loop(const MaterialTable& mats, double dt, WallContactB
     bt.fx[c] = o.force_n.x; bt.fy[c] = o.force_n.y; bt.fz[c] = o.force_n.z;
     bt.nfx[c] = nxf.x; bt.nfy[c] = nxf.y; bt.nfz[c] = nxf.z;
     bt.tx[c] = o.rolling_torque_nm.x; bt.ty[c] = o.rolling_torque_nm.y; bt.tz[c] = o.rolling_torque_nm.z;
-    bt.el_n[c] = o.elastic_normal_j; bt.el_t[c] = o.elastic_tangential_j; bt.el_r[c] = o.elastic_rolling_j;
-    bt.di_n[c] = o.dissipated_normal_j; bt.di_t[c] = o.dissipated_tangential_damping_j;
-    bt.di_f[c] = o.dissipated_friction_j; bt.di_r[c] = o.dissipated_rolling_j;
-    bt.w_st[c] = o.stiffness_work_j;
+    bt.energy.store(c, o);
   }
 }
 
@@ -291,12 +288,7 @@ void Simulation::finish_wall_contacts(WallLawFn law, WallContactBatch& bt, Sums&
       const k::Vec3 tw = k::cross(rel, -force) - rolling;
       L.force_n[0] -= force.x; L.force_n[1] -= force.y; L.force_n[2] -= force.z;
       L.torque_nm[0] += tw.x; L.torque_nm[1] += tw.y; L.torque_nm[2] += tw.z;
-      k::ContactOut o;
-      o.elastic_normal_j = bt.el_n[c]; o.elastic_tangential_j = bt.el_t[c]; o.elastic_rolling_j = bt.el_r[c];
-      o.dissipated_normal_j = bt.di_n[c]; o.dissipated_tangential_damping_j = bt.di_t[c];
-      o.dissipated_friction_j = bt.di_f[c]; o.dissipated_rolling_j = bt.di_r[c];
-      o.stiffness_work_j = bt.w_st[c];
-      s.add(o);
+      s.add(bt.energy.contact(c));
       s.work_walls += k::dot(force, bt.v_wall[c]) * dt + k::dot(rolling, wall.motion.angular_velocity()) * dt;
       if (wall.deformable)  // the force goes back to the triangle's vertices
         mesh_forces.push_back(MeshForce{static_cast<std::uint32_t>(bt.wall[c]), static_cast<std::uint32_t>(bt.element[c]),
