@@ -17,6 +17,7 @@
 
 #include "common/json_text.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "common/input_error.hpp"
 #include "diagnose/diagnose.hpp"
 #include "io/record_h5.hpp"
@@ -170,7 +171,8 @@ void print_text(const diagnose::Diagnosis& d) {
 // on its own (the whole window), its parameters printed. Declared in
 // cmd_identify.cpp, which owns the option.
 int identify_model(const std::vector<std::string>& records, const std::string& model,
-                   const std::optional<double>& mass_kg, double window_s, bool as_json) {
+                   const std::optional<double>& mass_kg, double window_s, bool as_json,
+                   const io::ChildLimits& read_limits) {
   diagnose::DiagnoseOptions opt;
   opt.ident.window_s = window_s;
   opt.ident.mass_kg = mass_kg;
@@ -180,7 +182,7 @@ int identify_model(const std::vector<std::string>& records, const std::string& m
     throw InputError("", "--model", model, "must be " + diagnose::model_names_text());
   std::vector<std::pair<std::string, diagnose::ModelFit>> fits;
   for (const auto& path : records) {
-    const auto rec = io::read_record_any(path);
+    const auto rec = io::read_record_guarded(path, read_limits);
     fits.emplace_back(rec.source_file, diagnose::fit_model(rec, model, opt));
   }
   if (as_json) {
@@ -218,6 +220,7 @@ void register_diagnose(CLI::App& app, int& exit_code) {
     std::optional<double> mass_kg;
     double window_s = 2.0;
     bool json = false;
+    io::ChildLimits read_limits;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("RECORD", args->records,
@@ -227,6 +230,7 @@ void register_diagnose(CLI::App& app, int& exit_code) {
   sub->add_option("--mass", args->mass_kg, "wheel mass in kg (overrides the records' mass_kg)");
   sub->add_option("--window", args->window_s, "analysis window after impact, s (default 2)");
   sub->add_flag("--json", args->json, "print one JSON object");
+  add_record_timeout_option(sub, args->read_limits);
   sub->callback([args, &exit_code] {
     diagnose::DiagnoseOptions opt;
     opt.ident.window_s = args->window_s;
@@ -234,7 +238,7 @@ void register_diagnose(CLI::App& app, int& exit_code) {
     opt.ident.method = ident::Method::timefit;
     opt.validate();
     std::vector<ident::Record> recs;
-    for (const auto& path : args->records) recs.push_back(io::read_record_any(path));
+    for (const auto& path : args->records) recs.push_back(io::read_record_guarded(path, args->read_limits));
     const auto d = diagnose::diagnose(recs, opt);
     if (args->json) std::cout << json_text(diagnosis_json(d, opt)) << "\n";
     else print_text(d);

@@ -14,6 +14,7 @@
 
 #include "common/json_text.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "common/input_error.hpp"
 #include "diagnose/diagnose.hpp"
 #include "ident/identify.hpp"
@@ -22,7 +23,8 @@
 namespace pfw::cli {
 // cmd_diagnose.cpp: `--model NAME` fits an extended model of the diagnosis stage.
 int identify_model(const std::vector<std::string>& records, const std::string& model,
-                   const std::optional<double>& mass_kg, double window_s, bool as_json);
+                   const std::optional<double>& mass_kg, double window_s, bool as_json,
+                   const io::ChildLimits& read_limits);
 namespace {
 
 using nlohmann::json;
@@ -146,6 +148,7 @@ void register_identify(CLI::App& app, int& exit_code) {
     double window_s = 2.0;
     bool json = false;
     std::string model;
+    io::ChildLimits read_limits;
   };
   auto args = std::make_shared<Args>();
   sub->add_option("RECORD", args->records,
@@ -156,12 +159,14 @@ void register_identify(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"pia", "timefit"}));
   sub->add_option("--window", args->window_s, "analysis window after impact, s (default 2)");
   sub->add_flag("--json", args->json, "print one JSON object");
+  add_record_timeout_option(sub, args->read_limits);
   sub->add_option("--model", args->model,
                   "fit an extended model of the diagnosis stage instead (docs/diagnosis.md): " +
                       diagnose::model_names_text());
   sub->callback([args, &exit_code] {
     if (!args->model.empty()) {
-      exit_code = identify_model(args->records, args->model, args->mass_kg, args->window_s, args->json);
+      exit_code = identify_model(args->records, args->model, args->mass_kg, args->window_s, args->json,
+                                 args->read_limits);
       return;
     }
     ident::IdentOptions opt;
@@ -178,7 +183,7 @@ void register_identify(CLI::App& app, int& exit_code) {
     const bool single = args->records.size() == 1;
     for (std::size_t i = 0; i < args->records.size(); ++i) {
       try {
-        ident::Record rec = io::read_record_any(args->records[i]);
+        ident::Record rec = io::read_record_guarded(args->records[i], args->read_limits);
         ident::IdentResult r = ident::identify(rec, opt);
         recs.push_back(std::move(rec));
         res.push_back(std::move(r));

@@ -3,10 +3,12 @@
 // name the rule (CLI11's numeric ranges print the double's full range).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
 #include "common/input_error.hpp"
+#include "io/child_call.hpp"
 
 namespace pfw::cli {
 
@@ -25,6 +27,32 @@ inline CLI::Validator whole_number_at_least(long long min) {
         return {};
       },
       "INT>=" + std::to_string(min));
+}
+
+// A finite number > 0 (durations, limits).
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::size_t used = 0;
+        double v = 0;
+        try {
+          v = std::stod(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || s.empty() || !(v > 0) || !std::isfinite(v)) return "must be a finite number > 0";
+        return {};
+      },
+      "NUMBER>0");
+}
+
+// How long reading one HDF5 record may take (it is read in a child
+// process: io/record_h5.hpp read_record_guarded).
+inline void add_record_timeout_option(CLI::App* sub, io::ChildLimits& limits) {
+  sub->add_option("--record-timeout-s", limits.timeout_s,
+                  "wall-clock limit on reading one HDF5 record, s (default 60): a damaged file that hangs "
+                  "libhdf5 is then reported as such")
+      ->check(positive_number());
 }
 
 // The config file named on the command line exists; checked once the whole

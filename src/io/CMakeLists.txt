@@ -7,6 +7,7 @@ add_library(pfw_io STATIC
   run_writer.cpp
   checkpoint.cpp
   record_h5.cpp
+  child_call.cpp
   sweep_file.cpp
   sweep_table.cpp
   candidates_file.cpp

@@ -2,12 +2,18 @@
 
 #include <hdf5.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string_view>
+#include <utility>
 #include <string>
+#include <new>
 #include <stdexcept>
 #include <vector>
 
 #include "common/input_error.hpp"
+#include "common/state_archive.hpp"
 
 namespace pfw::io {
 namespace {
@@ -136,15 +142,119 @@ ident::Record read_record_h5(const std::string& path, const std::string& group) 
   return r;
 }
 
-ident::Record read_record_any(const std::string& spec) {
+namespace {
+
+// FILE.h5:/GROUP (or .hdf5:) split into file and group; nullopt for a CSV.
+std::optional<std::pair<std::string, std::string>> split_h5_spec(const std::string& spec) {
   for (const char* ext : {".h5:", ".hdf5:"}) {
     const auto pos = spec.rfind(ext);
     if (pos != std::string::npos) {
       const auto colon = pos + std::char_traits<char>::length(ext) - 1;
-      return read_record_h5(spec.substr(0, colon), spec.substr(colon + 1));
+      return std::pair{spec.substr(0, colon), spec.substr(colon + 1)};
     }
   }
+  return std::nullopt;
+}
+
+// A record's fields as the child sends them (state::Writer) and the parent
+// takes them back (state::Reader): one list for both directions.
+template <class Archive, class R>
+void record_fields(Archive& ar, R& r, std::vector<std::string>& keys, std::vector<std::string>& values,
+                   std::uint8_t& has_angle, std::vector<double>& angle) {
+  ar.field("time_s", r.time_s);
+  ar.field("accel_mps2", r.accel_mps2);
+  ar.field("has_wheel_angle", has_angle);
+  ar.field("wheel_angle_rad", angle);
+  ar.field("metadata_keys", keys);
+  ar.field("metadata_values", values);
+  ar.field("source_file", r.source_file);
+  ar.field("source_line", r.source_line);
+}
+
+// The child's answer: 'R' and a record, or 'E' and an InputError's parts.
+constexpr char kRecordAnswer = 'R', kInputErrorAnswer = 'E';
+
+std::string encode_record(ident::Record& r) {
+  std::vector<std::string> keys, values;
+  for (auto& [k, v] : r.metadata) keys.push_back(k), values.push_back(v);
+  std::uint8_t has_angle = r.wheel_angle_rad.has_value();
+  std::vector<double> angle = r.wheel_angle_rad.value_or(std::vector<double>{});
+  state::Writer w;
+  record_fields(w, r, keys, values, has_angle, angle);
+  return kRecordAnswer + w.take();
+}
+
+ident::Record decode_record(std::string_view bytes, const std::string& spec) {
+  state::Reader rd(bytes, spec + " (from the reader process)");
+  ident::Record r;
+  std::vector<std::string> keys, values;
+  std::uint8_t has_angle = 0;
+  std::vector<double> angle;
+  record_fields(rd, r, keys, values, has_angle, angle);
+  if (!rd.at_end() || keys.size() != values.size())
+    throw std::runtime_error(spec + ": the reader process's answer does not decode");
+  for (std::size_t i = 0; i < keys.size(); ++i) r.metadata[keys[i]] = values[i];
+  if (has_angle) r.wheel_angle_rad = std::move(angle);
+  return r;
+}
+
+std::string encode_input_error(const InputError& e) {
+  std::string file = e.file(), where = e.where(), value = e.value(), rule = e.rule();
+  state::Writer w;
+  w.field("file", file);
+  w.field("where", where);
+  w.field("value", value);
+  w.field("rule", rule);
+  return kInputErrorAnswer + w.take();
+}
+
+[[noreturn]] void throw_input_error(std::string_view bytes, const std::string& spec) {
+  state::Reader rd(bytes, spec + " (from the reader process)");
+  std::string file, where, value, rule;
+  rd.field("file", file);
+  rd.field("where", where);
+  rd.field("value", value);
+  rd.field("rule", rule);
+  throw InputError(file, where, value, rule);
+}
+
+}  // namespace
+
+ident::Record read_record_any(const std::string& spec) {
+  if (const auto h5 = split_h5_spec(spec)) return read_record_h5(h5->first, h5->second);
   return ident::read_record_csv(spec);
+}
+
+ident::Record read_record_guarded(const std::string& spec, const ChildLimits& limits) {
+  const auto h5 = split_h5_spec(spec);
+  if (!h5) return ident::read_record_csv(spec);
+  const auto outcome = run_in_child(
+      [&]() -> std::string {
+        try {
+          auto r = read_record_h5(h5->first, h5->second);
+          return encode_record(r);
+        } catch (const InputError& e) {
+          return encode_input_error(e);
+        } catch (const std::bad_alloc&) {
+          return encode_input_error(InputError(
+              h5->first, h5->second, "",
+              "reading this record needs more than the reader process's " +
+                  std::to_string(limits.memory_budget_bytes >> 20) + " MiB of memory: the file is damaged"));
+        }
+      },
+      limits);
+  if (outcome.kind == ChildOutcome::Kind::answered && !outcome.answer.empty()) {
+    const std::string_view body = std::string_view(outcome.answer).substr(1);
+    if (outcome.answer[0] == kRecordAnswer) return decode_record(body, spec);
+    if (outcome.answer[0] == kInputErrorAnswer) throw_input_error(body, spec);
+  }
+  // The parse died or hung inside libhdf5 (an exception of ours other than
+  // InputError and std::bad_alloc also lands here, as "ended with status 3").
+  std::string rule = "the reader process " + outcome.describe(limits) + " reading this record";
+  if (outcome.kind == ChildOutcome::Kind::timed_out) rule += " (--record-timeout-s)";
+  rule += ": libhdf5 cannot read the file, which is damaged (pfwheel reads HDF5 records in a child process, so "
+          "that such a file ends in this message: docs/reliability.md)";
+  throw InputError(h5->first, h5->second, "", rule);
 }
 
 }  // namespace pfw::io

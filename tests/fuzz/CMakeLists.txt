@@ -40,6 +40,12 @@ if(NOT PFW_FUZZ)
   pfw_fuzz_replay(fuzz_measured_table pfw_compare)
   pfw_fuzz_replay(fuzz_candidates_file pfw_io)
   pfw_fuzz_replay(fuzz_record_h5 pfw_io)
+  # The libhdf5 findings left out above, through the command line, which
+  # reads an HDF5 record in a child process: each one an error entry, exit 2.
+  add_test(NAME fuzz_replay.fuzz_record_h5_guarded
+           COMMAND ${PFW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_guarded_record_h5.py $<TARGET_FILE:pfwheel>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/findings/fuzz_record_h5)
+  set_tests_properties(fuzz_replay.fuzz_record_h5_guarded PROPERTIES LABELS "fuzz_replay;reliability" TIMEOUT 300)
   return()
 endif()
 

@@ -35,6 +35,25 @@ pfw_identify_refuses(huge_extent ${_data}/bad_huge_extent.h5:/record "more than 
 # read it through a null pointer, and h5py crashes on it.
 pfw_identify_refuses(compact_no_data ${_data}/bad_compact_no_data.h5:/record
                      "time_s.*value '0 bytes': a compact dataset of 40 values needs 320 bytes: the file is damaged")
+# HDF5 records that crash or hang Debian's libhdf5 itself (found by fuzzing:
+# tests/fuzz/findings/fuzz_record_h5/README.md): read in a child process, they
+# end in exit 2 naming the file and what became of the reader, not in a
+# segmentation fault or a hang. Under AddressSanitizer the segfault is
+# caught by ASan's handler, and the child ends with its status 1 instead.
+pfw_identify_refuses(libhdf5_segv ${_data}/bad_libhdf5_segv.h5:/record
+                     "bad_libhdf5_segv.h5: /record: the reader process (was killed by signal 11 \\(SIGSEGV\\)|ended with status 1 without an answer) reading this record: libhdf5 cannot read the file")
+pfw_identify_refuses(libhdf5_hang "${_data}/bad_libhdf5_hang.h5:/record;--record-timeout-s;2"
+                     "bad_libhdf5_hang.h5: /record: the reader process did not finish in 2 s reading this record \\(--record-timeout-s\\)")
+add_test(NAME diagnose_cli_libhdf5_segv
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:pfwheel>;diagnose;${_data}/bad_libhdf5_segv.h5:/record"
+                 -DEXPECT_RC=2 "-DEXPECT_ERR=bad_libhdf5_segv.h5: /record: the reader process"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
+set_tests_properties(diagnose_cli_libhdf5_segv PROPERTIES LABELS ident)
+add_test(NAME ident_cli_bad_record_timeout
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:pfwheel>;identify;--record-timeout-s;0;${_data}/bad_nan.csv"
+                 -DEXPECT_RC=2 "-DEXPECT_ERR=--record-timeout-s: must be a finite number > 0"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
+set_tests_properties(ident_cli_bad_record_timeout PROPERTIES LABELS ident)
 pfw_identify_refuses(inf ${_data}/bad_inf.csv "line 4: value '-inf': NaN or infinite value")
 pfw_identify_refuses(missing_column ${_data}/bad_missing_column.csv "line 2: .*missing column 'accel_mps2'")
 pfw_identify_refuses(cell_count ${_data}/bad_cell_count.csv "line 3: .*expected 2 cells")

@@ -41,6 +41,15 @@ doc = json.loads(r.stdout)
 assert [("error" in x) for x in doc["records"]] == [False, True, False]
 assert doc["records"][1]["file"] == bad and "NaN or infinite value" in doc["records"][1]["error"]
 assert doc["batch"]["n"] == 2
+# An HDF5 record that crashes libhdf5 among good ones: an error entry too
+# (it is read in a child process), the others still identified.
+segv = __file__.rsplit("/", 1)[0] + "/data/bad_libhdf5_segv.h5:/record"
+r = subprocess.run([pfwheel, "identify", "--json", files[0], segv, files[1]], capture_output=True, text=True)
+assert r.returncode == 2, (r.returncode, r.stderr)
+doc = json.loads(r.stdout)
+assert [("error" in x) for x in doc["records"]] == [False, True, False]
+assert "the reader process" in doc["records"][1]["error"], doc["records"][1]
+assert doc["batch"]["n"] == 2
 # --mass overrides; a single record has no batch.
 out = subprocess.run([pfwheel, "identify", "--json", "--mass", "10", files[0]], check=True, capture_output=True,
                      text=True).stdout

@@ -6,7 +6,8 @@ add_executable(pfw_io_tests
   test_stl.cpp
   test_lammps_data.cpp
   test_run_writer.cpp
-  test_h5_journal.cpp)
+  test_h5_journal.cpp
+  test_child_call.cpp)
 # The tests read HDF5 back themselves; only tests and src/io see HDF5.
 target_link_libraries(pfw_io_tests PRIVATE pfw_io hdf5::hdf5 GTest::gtest_main)
 target_compile_definitions(pfw_io_tests PRIVATE PFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PFW_PYTHON="${PFW_PYTHON}"
