@@ -41,7 +41,7 @@ def write(name, base, fills, froudes, head, threads=1, slurm=None):
     return len(fills) * len(GRAVITIES) * len(froudes)
 
 
-FROUDE_SMALL = [0.15, 0.3, 0.45, 0.6, 0.8, 1.1]
+FROUDE_SMALL = [0.15, 0.3, 0.45, 0.6, 0.8, 1.1, 1.5, 2.0]
 n = write("critical_map_small.yaml", "spin_small.yaml", [50, 65, 80], FROUDE_SMALL,
           "# The critical-speed map of the reduced wheel: spin runs at fill 50/65/80 % x Moon, Mars, Earth x\n"
           f"# Fr {FROUDE_SMALL} (speeds scaled by each gravity's Davis speed).\n"
