@@ -44,8 +44,12 @@ ChargeResult ChargeMeasures::result() const {
   r.axis = axis_;
   // The first and the last floor(revolutions / 2) whole revolutions, counted
   // in samples (they are even in the vessel's turn; their times carry up to a
-  // step's jitter, which a cut by time would let add or drop a sample).
-  const double whole = std::floor(r.revolutions_measured / 2.0 + 1e-6);
+  // step's jitter, which a cut by time would let add or drop a sample). A
+  // window of N revolutions ends on the sample at or before the N-th turn,
+  // so it may measure up to one sample's turn short of N: counted as N (a
+  // window of 2 measured 1.998, and its drift was once never computed).
+  const double turn_per_sample = n > 1 ? r.revolutions_measured / static_cast<double>(n - 1) : 0.0;
+  const double whole = std::floor((r.revolutions_measured + turn_per_sample) / 2.0 + 1e-9);
   r.com_drift_mm = nan;
   if (whole >= 1.0 && n > 1 && r.window_s > 0) {
     const double per_rev = 2.0 * pi / std::fabs(r.mean_omega_radps) / (r.window_s / static_cast<double>(n - 1));

@@ -261,6 +261,21 @@ TEST(ChargeMeasures, ChargeAtRestInTheLabIsNotCorotatingAndKeepsItsOffset) {
   EXPECT_NEAR(r.granular_temperature_frac, std::sqrt(sum_v2 / 60.0) / (w * R), 1e-12);
 }
 
+TEST(ChargeMeasures, AWindowOfTwoRevolutionsShortByPartOfASampleHasItsDrift) {
+  // A window meant to be 2 revolutions ends at the last sample before the
+  // second turn is complete: here 1.998 revolutions, as a spin run of the
+  // reduced map measured them. It still has one whole revolution at each end.
+  const double R = 0.3, w = 5.0, rev_s = 2.0 * units::kPi / w;
+  Ring ring = half_ring(10, R);
+  ChargeMeasures c(R, 4.0 * kR);
+  const ChargeAxis axis{{0, 0, 0}, {0, 0, 1}, w};
+  for (int s = 0; s < 2 * 72; ++s) c.sample(ring.p, axis, rev_s * s / 72.0, [](std::size_t) { return 0.0; });
+  c.sample(ring.p, axis, rev_s * 1.998, [](std::size_t) { return 0.0; });
+  const ChargeResult r = c.result();
+  EXPECT_NEAR(r.revolutions_measured, 1.998, 1e-9);
+  EXPECT_NEAR(r.com_drift_mm, 0.0, 1e-9);  // a charge held still: no drift, and computed
+}
+
 TEST(ChargeMeasures, DriftNeedsTwoWholeRevolutions) {
   const double R = 0.3, w = 5.0, rev_s = 2.0 * units::kPi / w;
   Ring ring = half_ring(10, R);
