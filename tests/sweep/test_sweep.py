@@ -160,6 +160,30 @@ def test_a_killed_sweep_reruns_only_what_is_unfinished(tmp_path, sig):
     assert results(out) == results(whole)
 
 
+def test_a_lost_node_loses_no_more_than_the_last_checkpoint(tmp_path):
+    """A node that dies (power, a crash of the machine) takes the sweep and
+    its running task down at once with no signal to act on: the kill -9 of
+    the whole process group. The task resumes from its last periodic
+    checkpoint, and the aggregate is the uninterrupted sweep's."""
+    f = slow_sweep(tmp_path)
+    whole = tmp_path / "whole"
+    sweep(str(f), "--out", str(whole))
+    out = tmp_path / "lost"
+    p = subprocess.Popen([PFWHEEL, "sweep", str(f), "--out", str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=ENV, start_new_session=True)
+    wait_for(lambda: (out / "points" / "p0002" / "checkpoint.pfwstate").exists()
+             and (out / "points" / "p0001" / "summary.json").exists())
+    os.killpg(p.pid, signal.SIGKILL)  # the sweep and its run together, neither told
+    p.communicate(timeout=120)
+    assert p.returncode == -signal.SIGKILL
+    assert not (out / "points" / "p0002" / "summary.json").exists()  # it died running
+    again = sweep(str(f), "--out", str(out))
+    assert "1 done before, 1 to resume" in again.stdout, again.stdout
+    with open(out / "points" / "p0002" / "task.json") as t:
+        assert json.load(t)["resumed"] is True
+    assert results(out) == results(whole)
+
+
 def test_two_sweeps_in_one_folder_refused(tmp_path):
     f = slow_sweep(tmp_path)
     out = tmp_path / "out"
