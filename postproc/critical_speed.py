@@ -26,7 +26,14 @@ never an extrapolated number. Rows whose charge was still drifting
 
 The drop estimator (drop tests with an identified zeta, if the sweep has
 them): a smooth step zeta(Fr) = z_hi + (z_lo - z_hi) / (1 + exp(-(Fr - Fr_c) / w))
-fitted by least squares (scipy's curve_fit); Fr_c and its standard error.
+fitted by least squares (scipy's curve_fit); Fr_c and its uncertainty (the
+fit's standard error combined with half the interval between the two drops
+that bracket Fr_c, which the data cannot resolve),
+where there are at least 5 drops whose zeta the PIA certifies
+(pia_certified 1; the others are left out and counted), Fr_c lies inside
+them, the fit determines it, and zeta falls through the step (z_lo < z_hi:
+the thesis's reading); otherwise the entry says which of these failed, and
+gives no estimate.
 The charge estimator is the one reported as the critical speed: it looks at
 the charge itself, needs no drop and no identification (whose PIA is outside
 its certified range in the heavy-damping regime), and its uncertainty is
@@ -210,29 +217,55 @@ def smooth_step(fr, z_lo, z_hi, fr_c, width):
 def drop_estimates(rows):
     """The smooth step of zeta in Fr per (fill, gravity), where the sweep has drop tests."""
     import numpy as np
-    from scipy.optimize import curve_fit
-    groups = {}
+    import warnings
+    from scipy.optimize import OptimizeWarning, curve_fit
+    groups, uncertified = {}, {}
     for r in rows:
         if r.get("status") == "completed" and math.isfinite(number(r, "zeta")) and not math.isfinite(
                 number(r, "charge_fraction_corotating")):
-            groups.setdefault((r["_fill"], r["_g"]), []).append((r["_fr"], number(r, "zeta")))
+            key = (r["_fill"], r["_g"])
+            groups.setdefault(key, [])
+            # A zeta the PIA reports outside its certified range (pia_certified
+            # 0: above 0.3, or at its filter's floor) is not a result: left out.
+            if number(r, "pia_certified") == 0.0:
+                uncertified.setdefault(key, []).append(r["_fr"])
+            else:
+                groups[key].append((r["_fr"], number(r, "zeta")))
     out = []
     for (fill, g), pts in sorted(groups.items()):
         pts.sort()
         fr = np.array([p[0] for p in pts])
         z = np.array([p[1] for p in pts])
-        entry = {"fill_pct": fill, "gravity_mps2": g, "points": len(pts)}
+        left_out = sorted(uncertified.get((fill, g), []))
+        entry = {"fill_pct": fill, "gravity_mps2": g, "points": len(pts), "uncertified_left_out": len(left_out),
+                 "uncertified_froude": left_out}
         if len(pts) < 5:  # four parameters: a fit needs at least one spare point
-            entry["status"] = "no estimate: fewer than 5 drop tests"
+            entry["status"] = "no estimate: fewer than 5 drop tests" + (
+                f" inside the PIA's certified range ({len(left_out)} outside it left out)" if left_out else "")
         else:
             try:
-                p, cov = curve_fit(smooth_step, fr, z, p0=[z.min(), z.max(), float(np.median(fr)), 0.1 * np.ptp(fr)],
-                                   maxfev=20000)
+                with warnings.catch_warnings():  # an undetermined Fr_c is reported below, not warned about
+                    warnings.simplefilter("ignore", OptimizeWarning)
+                    p, cov = curve_fit(smooth_step, fr, z, p0=[z.min(), z.max(), float(np.median(fr)), 0.1 * np.ptp(fr)],
+                                       maxfev=20000)
                 se = math.sqrt(cov[2, 2]) if np.isfinite(cov[2, 2]) else float("nan")
                 inside = fr.min() <= p[2] <= fr.max()
+                # Between two drops the data cannot place the step: half the
+                # bracketing interval (as the charge estimator's), combined
+                # with the fit's standard error, which alone can be tiny when
+                # few points fit the step's four parameters nearly exactly.
+                lo = fr[fr <= p[2]].max() if inside else float("nan")
+                hi = fr[fr >= p[2]].min() if inside else float("nan")
+                unc = math.hypot(se, 0.5 * (hi - lo)) if inside else float("nan")
+                falls = p[0] < p[1]  # zeta above Fr_c below zeta below it: the thesis's transition
                 entry.update({"froude_critical": float(p[2]), "froude_critical_se": se,
+                              "froude_critical_uncertainty": unc,
                               "zeta_below": float(p[1]), "zeta_above": float(p[0]), "width": float(p[3]),
-                              "status": "estimated" if inside else "outside the grid: not an estimate"})
+                              "status": ("estimated" if inside and falls and math.isfinite(se) else
+                                         "outside the grid: not an estimate" if not inside else
+                                         "no estimate: zeta rises through the step, not the fall of the "
+                                         "thesis's transition" if not falls else
+                                         "no estimate: the fit leaves Fr_c undetermined")})
             except RuntimeError as e:
                 entry["status"] = f"no estimate: the fit failed ({e})"
         out.append(entry)
@@ -251,22 +284,38 @@ def plot(rows, charge, args, out_dir):
     for g in gravities:
         es = [e for e in charge if e["gravity_mps2"] == g]
         label = f"{names.get(round(g, 2), '')} g = {g:g} m/s²"
-        ok = [e for e in es if e["status"] == "estimated"]
+        es = sorted(es, key=lambda e: e["fill_pct"])
         c = colours[g]
-        if ok:
+        # Lines join neighbouring fills that both have an estimate: none is
+        # drawn across a fill without one.
+        runs, run_ = [], []
+        for e in es:
+            if e["status"] == "estimated":
+                run_.append(e)
+            elif run_:
+                runs.append(run_)
+                run_ = []
+        if run_:
+            runs.append(run_)
+        for i, ok in enumerate(runs):
             ax_n.errorbar([e["fill_pct"] for e in ok], [e["critical_rpm"] for e in ok],
                           yerr=[e["critical_rpm_uncertainty"] for e in ok], fmt="o-", color=c, capsize=3,
-                          label=f"{label}: simulated (charge co-rotating)")
+                          label=f"{label}: simulated (charge co-rotating)" if i == 0 else None)
             ax_fr.errorbar([e["fill_pct"] for e in ok], [e["froude_critical"] for e in ok],
                            yerr=[e["froude_critical_uncertainty"] for e in ok], fmt="o-", color=c, capsize=3,
-                           label=label)
-        fills = sorted(e["fill_pct"] for e in es)
+                           label=label if i == 0 else None)
+        measured = [e for e in es if "watanabe_measured_rpm" in e]
+        if measured:
+            ax_n.plot([e["fill_pct"] for e in measured], [e["watanabe_measured_rpm"] for e in measured], "x",
+                      color=c, ms=8, mew=1.5, label=f"{label}: Watanabe (θc measured)")
+        fills = [e["fill_pct"] for e in es]
         ax_n.plot(fills, [es[0]["davis_rpm"]] * len(fills), "--", color=c, lw=1, label=f"{label}: Davis")
-        ax_n.plot(fills, [e["watanabe_rpm"] for e in sorted(es, key=lambda e: e["fill_pct"])], ":", color=c, lw=1.5,
+        ax_n.plot(fills, [e["watanabe_rpm"] for e in es], ":", color=c, lw=1.5,
                   label=f"{label}: Watanabe (θc {args.repose_deg:g}°)")
         for e in es:
             if e["status"] != "estimated":
-                ax_fr.annotate("no crossing\nin the grid", (e["fill_pct"], 0.05), color=c, fontsize=7, ha="center")
+                where = "above" if "above" in e["status"] else "below" if "below" in e["status"] else "not"
+                ax_fr.annotate(f"crosses {where}\nthe grid", (e["fill_pct"], 0.05), color=c, fontsize=7, ha="center")
     ax_n.set_xlabel("fill (% of the 100 % fill)")
     ax_n.set_ylabel("critical speed (rpm)")
     ax_n.set_title("Critical speed against fill and gravity")
@@ -278,9 +327,10 @@ def plot(rows, charge, args, out_dir):
     ax_fr.set_title("The same as Froude number: one curve if Davis' scaling holds")
     ax_fr.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0, -0.13), ncol=2)
     fig.text(0.5, 0.005, "Error bars: half the bracketing Froude interval of the grid (and the repeats' spread). "
-             "Davis, Watanabe: no particles; Watanabe with an ASSUMED angle of repose and bed fraction.",
+             "Davis, Watanabe: no particles.\nWatanabe dotted with an ASSUMED angle of repose θc, "
+             "crosses with θc measured from the charge at its slowest cascading speed; its bed fraction ASSUMED.",
              ha="center", fontsize=8)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(os.path.join(out_dir, "critical_map.png"), dpi=120)
     plt.close(fig)
 
@@ -353,8 +403,10 @@ def main(argv=None):
               + (f"; {e['unsteady_points']} unsteady point(s)" if e["unsteady_points"] else ""))
     for e in drop:
         print(f"drop tests, fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g}: " +
-              (f"Fr_c {e['froude_critical']:.3g} ± {e['froude_critical_se']:.2g}" if e["status"] == "estimated"
-               else e["status"]))
+              (f"Fr_c {e['froude_critical']:.3g} ± {e['froude_critical_uncertainty']:.2g}" if e["status"] == "estimated"
+               else e["status"]) + f" ({e['points']} certified drops" +
+              (f"; {e['uncertified_left_out']} outside the PIA's certified range left out, at Fr "
+               + ", ".join(f"{x:.2g}" for x in e["uncertified_froude"]) if e["uncertified_left_out"] else "") + ")")
     if not args.no_plots and charge:
         plot(rows, charge, args, out_dir)
     print(f"wrote {os.path.join(out_dir, 'critical_speed.json')}" +

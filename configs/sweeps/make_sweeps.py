@@ -8,7 +8,7 @@ grid at every gravity, so the maps compare like with like.
   critical_map.yaml        the full-scale wheel (spin_full.yaml), fill 50-100 %
   critical_map_small.yaml  the reduced wheel (spin_small.yaml), fill 50-80 %
                            (its lattice fill holds 84 % of its 600 spheres), the
-                           whole map on 2 cores in about 12 minutes
+                           whole map on 2 cores in about 7 minutes
   drum_annulus_speeds.yaml the rigid annular drum (../drum_annulus.yaml) at a
                            50 % fill, six speeds across its critical speed
 
