@@ -34,6 +34,29 @@ void IdentOptions::validate() const {
     throw InputError("", "--mass", num(*mass_kg), "must be a positive mass in kg");
 }
 
+PiaTrust pia_trust(const LsdofParams& p, double cutoff_hz, double filter_floor_alpha_per_s) {
+  const auto short_num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  PiaTrust t;
+  t.at_filter_floor = p.alpha_per_s >= 0.5 * filter_floor_alpha_per_s;
+  // zeta <= 0 is no decay at all (a simulated drop of the reduced wheel came
+  // back at -0.001 where the timefit gave 0.66), outside every LSDOF
+  // response; the certified grid's lowest zeta is 0.02.
+  const bool in_grid = p.zeta > 0.0 && p.zeta <= 0.3 && p.fn_hz * (1.0 + p.zeta) < cutoff_hz;
+  t.certified = in_grid && !t.at_filter_floor;
+  if (t.at_filter_floor)
+    t.note = "the PIA's decay rate " + short_num(p.alpha_per_s) + " 1/s is at least half its filter's floor (" +
+             short_num(filter_floor_alpha_per_s) + " 1/s for an impulse): the decay is the filter's as much "
+             "as the record's; read the timefit";
+  else if (!in_grid)
+    t.note = "outside the PIA's certified range (0 < zeta <= 0.3, fn (1 + zeta) below the " + num(cutoff_hz) +
+             " Hz filter): zeta " + short_num(p.zeta) + ", fn " + short_num(p.fn_hz) + " Hz; read the timefit";
+  return t;
+}
+
 IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* trace) {
   opt.validate();
   validate_record(rec);
@@ -83,22 +106,10 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
     const auto smeared = signal::sosfiltfilt(sos, impulse);
     const std::vector<double> w(smeared.begin() + std::ptrdiff_t(res.impact.index), smeared.end());
     res.pia_filter_floor_alpha_per_s = run_pia(w, res.fs_hz, res.mass_kg).params.alpha_per_s;
-    const LsdofParams& p = res.pia.params;
-    const auto short_num = [](double v) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%.3g", v);
-      return std::string(b);
-    };
-    res.pia_at_filter_floor = p.alpha_per_s >= 0.5 * res.pia_filter_floor_alpha_per_s;
-    const bool in_grid = p.zeta <= 0.3 && p.fn_hz * (1.0 + p.zeta) < opt.cutoff_hz;
-    res.pia_certified = in_grid && !res.pia_at_filter_floor;
-    if (res.pia_at_filter_floor)
-      res.pia_note = "the PIA's decay rate " + short_num(p.alpha_per_s) + " 1/s is at least half its filter's floor (" +
-                     short_num(res.pia_filter_floor_alpha_per_s) + " 1/s for an impulse): the decay is the filter's as much "
-                     "as the record's; read the timefit";
-    else if (!in_grid)
-      res.pia_note = "outside the PIA's certified range (zeta <= 0.3, fn (1 + zeta) below the " + num(opt.cutoff_hz) +
-                     " Hz filter): zeta " + short_num(p.zeta) + ", fn " + short_num(p.fn_hz) + " Hz; read the timefit";
+    const PiaTrust trust = pia_trust(res.pia.params, opt.cutoff_hz, res.pia_filter_floor_alpha_per_s);
+    res.pia_certified = trust.certified;
+    res.pia_at_filter_floor = trust.at_filter_floor;
+    res.pia_note = trust.note;
   }
   TimefitInput tin;
   tin.accel = &rec.accel_mps2;

@@ -41,7 +41,7 @@ struct IdentResult {
   PiaResult pia;
   TimefitResult timefit;
   // Where the PIA can be trusted (docs/identification.md, "The certified
-  // set"): zeta <= 0.3 with the upper half-power frequency fn (1 + zeta)
+  // set"): 0 < zeta <= 0.3 with the upper half-power frequency fn (1 + zeta)
   // below the filter's cutoff. Its filter floor: the decay rate the PIA
   // returns for a unit impulse through its own filter at this rate and
   // window; a decay of half of it or more (the certified set's largest,
@@ -62,6 +62,15 @@ struct IdentTrace {
 // Runs both estimators; result.method says which one chosen() reports.
 // Throws InputError for a record the stage cannot use (no impact, too short).
 IdentResult identify(const Record& record, const IdentOptions& opt, IdentTrace* trace = nullptr);
+
+// Whether a PIA result is to be trusted (IdentResult's pia_certified,
+// pia_at_filter_floor and pia_note), from its parameters, the filter's
+// cutoff and the filter floor.
+struct PiaTrust {
+  bool certified = false, at_filter_floor = false;
+  std::string note;  // why not certified; empty when it is
+};
+PiaTrust pia_trust(const LsdofParams& p, double cutoff_hz, double filter_floor_alpha_per_s);
 
 struct BatchStats {
   int n = 0;

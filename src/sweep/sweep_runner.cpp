@@ -283,7 +283,7 @@ constexpr ResultColumn kResultColumns[] = {
     {"fd_hz_sd", "Hz", "ensemble: standard deviation of fd", "", "identified.fd_hz.sd"},
     {"k_N_per_m_sd", "N/m", "ensemble: standard deviation of k", "", "identified.k_N_per_m.sd"},
     {"drops", "1", "ensemble: drops identified", "", "identified.zeta.n"},
-    {"pia_certified", "1", "1: the PIA result is inside its certified range (zeta <= 0.3, above its filter's floor)",
+    {"pia_certified", "1", "1: the PIA result is inside its certified range (0 < zeta <= 0.3, above its filter's floor)",
      "identified.pia.certified", ""},
     {"pia_at_filter_floor", "1", "1: the PIA's decay rate is its own filter's floor (the result is the filter's)",
      "identified.pia.at_filter_floor", ""},

@@ -138,6 +138,27 @@ TEST(PiaValidity, CertifiedInsideTheGridFlaggedOutsideAndAtTheFilterFloor) {
   EXPECT_NE(fast.pia_note.find("filter's floor"), std::string::npos) << fast.pia_note;
 }
 
+// A PIA zeta at or below 0 is no decay (a simulated drop came back at
+// -0.001 where the timefit read 0.66): outside the certified range. The
+// rule on its own, with the floor of the default filter (70.7 1/s).
+TEST(PiaValidity, NoDecayIsNotCertified) {
+  ident::LsdofParams p;
+  p.fn_hz = 4.2;
+  p.zeta = -0.001;
+  p.alpha_per_s = p.zeta * 2.0 * 3.14159265358979 * p.fn_hz;
+  const auto t = ident::pia_trust(p, 28.0, 70.7);
+  EXPECT_FALSE(t.certified);
+  EXPECT_FALSE(t.at_filter_floor);
+  EXPECT_NE(t.note.find("0 < zeta <= 0.3"), std::string::npos) << t.note;
+  p.zeta = 0.0;
+  p.alpha_per_s = 0.0;
+  EXPECT_FALSE(ident::pia_trust(p, 28.0, 70.7).certified);
+  // The grid's lowest zeta is certified; the bound is at zero, not above it.
+  p.zeta = 0.02;
+  p.alpha_per_s = p.zeta * 2.0 * 3.14159265358979 * p.fn_hz;
+  EXPECT_TRUE(ident::pia_trust(p, 28.0, 70.7).certified);
+}
+
 TEST(Batch, StatisticsOfRepeatedDrops) {
   std::vector<ident::IdentResult> res;
   for (unsigned seed = 1; seed <= 8; ++seed) res.push_back(run(4.0, 0.1, seed));
