@@ -17,14 +17,6 @@
 
 #include "common/format.hpp"
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define PFW_SANITIZED_BUILD 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define PFW_SANITIZED_BUILD 1
-#endif
-#endif
-
 namespace pfw::io {
 namespace {
 
@@ -47,7 +39,7 @@ bool write_all(int fd, const char* p, std::size_t n) {
 
 // The child's address space limit: what it inherited plus the budget.
 void limit_child_memory(std::uint64_t budget_bytes) {
-#ifndef PFW_SANITIZED_BUILD
+  if constexpr (!kChildMemoryBudgetApplied) return;
   std::uint64_t pages = 0;
   if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
     unsigned long long vm = 0;
@@ -57,9 +49,6 @@ void limit_child_memory(std::uint64_t budget_bytes) {
   const std::uint64_t inherited = pages * std::uint64_t(::sysconf(_SC_PAGESIZE));
   const rlimit lim{rlim_t(inherited + budget_bytes), rlim_t(inherited + budget_bytes)};
   ::setrlimit(RLIMIT_AS, &lim);
-#else
-  (void)budget_bytes;
-#endif
 }
 
 [[noreturn]] void child_main(int fd, const std::function<std::string()>& work, const ChildLimits& limits) {

@@ -17,11 +17,25 @@
 
 namespace pfw::io {
 
+// Whether this build applies ChildLimits::memory_budget_bytes: not with
+// AddressSanitizer or ThreadSanitizer, whose shadow memory reserves
+// terabytes of address space (their allocators' own limits apply there).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kChildMemoryBudgetApplied = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kChildMemoryBudgetApplied = false;
+#else
+inline constexpr bool kChildMemoryBudgetApplied = true;
+#endif
+#else
+inline constexpr bool kChildMemoryBudgetApplied = true;
+#endif
+
 struct ChildLimits {
   double timeout_s = 60.0;  // wall clock, from the fork to the answer
-  // Address space the child may map beyond what it inherits. Not applied in
-  // builds with AddressSanitizer or ThreadSanitizer (their shadow memory
-  // reserves terabytes); their allocators' own limits apply there.
+  // Address space the child may map beyond what it inherits (where
+  // kChildMemoryBudgetApplied).
   std::uint64_t memory_budget_bytes = std::uint64_t(4) << 30;
 };
 

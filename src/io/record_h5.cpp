@@ -198,23 +198,25 @@ ident::Record decode_record(std::string_view bytes, const std::string& spec) {
   return r;
 }
 
+// An InputError's parts, one list for both directions as above.
+template <class Archive, class S>
+void input_error_fields(Archive& ar, S& file, S& where, S& value, S& rule) {
+  ar.field("file", file);
+  ar.field("where", where);
+  ar.field("value", value);
+  ar.field("rule", rule);
+}
+
 std::string encode_input_error(const InputError& e) {
-  std::string file = e.file(), where = e.where(), value = e.value(), rule = e.rule();
   state::Writer w;
-  w.field("file", file);
-  w.field("where", where);
-  w.field("value", value);
-  w.field("rule", rule);
+  input_error_fields(w, e.file(), e.where(), e.value(), e.rule());
   return kInputErrorAnswer + w.take();
 }
 
 [[noreturn]] void throw_input_error(std::string_view bytes, const std::string& spec) {
   state::Reader rd(bytes, spec + " (from the reader process)");
   std::string file, where, value, rule;
-  rd.field("file", file);
-  rd.field("where", where);
-  rd.field("value", value);
-  rd.field("rule", rule);
+  input_error_fields(rd, file, where, value, rule);
   throw InputError(file, where, value, rule);
 }
 

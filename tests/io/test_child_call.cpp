@@ -22,22 +22,6 @@
 using namespace pfw;
 using Kind = io::ChildOutcome::Kind;
 
-namespace {
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
-}  // namespace
-
 TEST(ChildCall, AnswerComesBackWhole) {
   // 5 MB: many times the pipe's 64 KiB buffer, so the reading loop is run.
   std::string big(5'000'000, 'x');
@@ -89,7 +73,7 @@ TEST(ChildCall, AHangIsKilledAtTheTimeLimit) {
 }
 
 TEST(ChildCall, TheMemoryBudgetBindsTheChild) {
-  if (kSanitized) GTEST_SKIP() << "the address-space budget is not applied under a sanitizer (child_call.hpp)";
+  if (!io::kChildMemoryBudgetApplied) GTEST_SKIP() << "the address-space budget is not applied under a sanitizer (child_call.hpp)";
   io::ChildLimits lim;
   lim.memory_budget_bytes = std::uint64_t(64) << 20;
   // 256 MiB is past the budget: the allocation fails in the child, and the
