@@ -1,5 +1,6 @@
 #include "io/config_load.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -9,6 +10,7 @@
 
 #include "common/input_error.hpp"
 #include "io/config_schema.hpp"
+#include "wheel/carcass_sizing.hpp"
 #include "wheel/wheel_config.hpp"
 
 namespace pfw::io {
@@ -322,6 +324,10 @@ const std::vector<std::pair<std::string, wheel::LinkLaw>> kLinkLaws{
     {"step_limited", wheel::LinkLaw::step_limited}, {"ring_geometry", wheel::LinkLaw::ring_geometry}};
 const std::vector<std::pair<std::string, wheel::CarcassModel>> kCarcassModels{
     {"rigid", wheel::CarcassModel::rigid}, {"chainmail", wheel::CarcassModel::chainmail}};
+const std::vector<std::pair<std::string, wheel::CarcassSizing>> kCarcassSizings{
+    {"as_given", wheel::CarcassSizing::as_given}, {"from_fill", wheel::CarcassSizing::from_fill}};
+const std::vector<std::pair<std::string, wheel::FillPlacement>> kFillPlacements{
+    {"lattice", wheel::FillPlacement::lattice}, {"random", wheel::FillPlacement::random}};
 const std::vector<std::pair<std::string, rig::MotorReaction>> kMotorReactions{
     {"arm", rig::MotorReaction::arm}, {"ground", rig::MotorReaction::ground}};
 
@@ -333,6 +339,21 @@ void check_wheel(wheel::WheelRunConfig& w, const schema::Context& ctx, const std
   known("carcass.material", w.carcass.material);
   known("rim.material", w.rim.material);
   known("pad.material", w.pad.material);
+  if (w.carcass.sizing == wheel::CarcassSizing::from_fill) {
+    // The tread radius and the beads follow from the width and the full
+    // fill's volume (carcass_sizing.hpp): written into the config, so that
+    // every user of the geometry sees the derived carcass.
+    try {
+      const wheel::MeridianArc arc = wheel::size_arc_to_hold(
+          w.rim.radius_m, w.carcass.ground_width_m, w.fill.full_charge_volume_m3() / w.carcass.full_solid_fraction);
+      w.carcass.outer_radius_m = arc.tread_radius_m;
+      w.carcass.bead_half_width_m = arc.bead_half_width_m;
+    } catch (const std::invalid_argument& e) {
+      ctx.fail("carcass.ground_width_m", schema::format_number(w.carcass.ground_width_m),
+               std::string("cannot hold the 100 % fill at carcass.full_solid_fraction ") +
+                   schema::format_number(w.carcass.full_solid_fraction) + ": " + e.what());
+    }
+  }
   if (!(w.carcass.outer_radius_m > w.rim.radius_m))
     ctx.fail("carcass.outer_radius_m", schema::format_number(w.carcass.outer_radius_m),
              "must exceed rim.radius_m = " + schema::format_number(w.rim.radius_m));
@@ -395,13 +416,28 @@ struct WheelSchema {
         .number("rayleigh_fraction", &TimeConfig::rayleigh_fraction, Need::optional, open_closed(0, 1),
                 "automatic step as a fraction of the spheres' Rayleigh time")
         .integer("seed", &TimeConfig::seed, Need::optional, std::uint64_t{0}, "random seed (fill jitter)");
-    carcass.choice("model", &wheel::CarcassConfig::model, Need::optional, kCarcassModels,
+    carcass.choice("sizing", &wheel::CarcassConfig::sizing, Need::optional, kCarcassSizings,
+                   "as_given: outer_radius_m and bead_half_width_m as written; from_fill: the section "
+                   "ground_width_m wide that holds the 100 % fill at full_solid_fraction (thesis facts; "
+                   "docs/wheel.md); a --set of it drops the keys the other sizing takes")
+        .discriminates()
+        .choice("model", &wheel::CarcassConfig::model, Need::optional, kCarcassModels,
                    "rigid: the mesh turns with the rim; chainmail: tension-only net, beads on the rim")
         .text("material", &wheel::CarcassConfig::material, Need::optional, "material of the carcass (spheres, pad and rim contacts)")
         .number("outer_radius_m", &wheel::CarcassConfig::outer_radius_m, Need::optional, gt(0),
                 "tread radius of the carcass as built, m (24 in wheel)")
+        .when({"as_given"})
         .number("bead_half_width_m", &wheel::CarcassConfig::bead_half_width_m, Need::optional, gt(0),
                 "half the bead-to-bead distance, m (ASSUMED 4 in)")
+        .when({"as_given"})
+        .number("ground_width_m", &wheel::CarcassConfig::ground_width_m, Need::optional, gt(0),
+                "sizing from_fill: the section's width along the axle, m (thesis: 10-11 in)")
+        .when({"from_fill"})
+        .number("full_solid_fraction", &wheel::CarcassConfig::full_solid_fraction, Need::optional,
+                open_closed(0, 0.74),
+                "sizing from_fill: solid fraction of the 100 % fill in the carcass (ASSUMED 0.60: a poured "
+                "random pack, between loose 0.555 and close 0.64)")
+        .when({"from_fill"})
         .integer("segments_around", &wheel::CarcassConfig::segments_around, Need::optional, 8,
                  "mesh divisions around the wheel")
         .integer("segments_meridian", &wheel::CarcassConfig::segments_meridian, Need::optional, 2,
@@ -449,7 +485,10 @@ struct WheelSchema {
         .number("sphere_radius_m", &wheel::FillConfig::sphere_radius_m, Need::optional, gt(0),
                 "sphere radius at max_count = 21053, m; scaled by (21053 / max_count)^(1/3)")
         .number("lattice_jitter_fraction", &wheel::FillConfig::lattice_jitter_fraction, Need::optional,
-                closed_open(0, 0.02), "fill lattice jitter, fraction of the radius (seeded)");
+                closed_open(0, 0.02), "fill lattice jitter, fraction of the radius (seeded)")
+        .choice("placement", &wheel::FillConfig::placement, Need::optional, kFillPlacements,
+                "lattice: the lowest sites of an FCC lattice; random: a relaxed random packing of the whole "
+                "section (seeded; for fills the lattice cannot place)");
     pad.text("material", &wheel::PadConfig::material, Need::optional, "landing pad material (HDPE)");
     drop.number("rpm", &wheel::DropConfig::rpm, Need::optional, schema::any(), "engine set speed, rev/min")
         .number("drop_height_m", &wheel::DropConfig::drop_height_m, Need::optional, gt(0),
@@ -590,6 +629,19 @@ void apply_override(YAML::Node& root, const std::string& text, schema::Context& 
     if (!cur.IsMap()) cur = YAML::Node(YAML::NodeType::Map);  // only reached for a null/absent section
     if (last && s.index < 0) {
       if (!k->same_setting_as.empty()) cur.remove(k->same_setting_as);  // the override replaces the file's setting
+      // A discriminator's override drops the file's keys that its new value
+      // does not take (carcass.sizing from_fill: the file's outer radius);
+      // a key that an override gave stays, and is refused if it does not apply.
+      if (sec->discriminator() == s.key) {
+        const YAML::Node v = YAML::Load(value_text);
+        const std::string value = v.IsScalar() ? v.Scalar() : std::string();
+        for (const schema::KeyInfo& other : sec->keys()) {
+          if (other.only_when.empty() ||
+              std::find(other.only_when.begin(), other.only_when.end(), value) != other.only_when.end())
+            continue;
+          if (ctx.overridden.count(schema::child_path(so_far, other.key)) == 0) cur.remove(other.key);
+        }
+      }
       cur[s.key] = YAML::Load(value_text);
       ctx.overridden.insert(here);
       return;
@@ -622,6 +674,8 @@ void apply_override(YAML::Node& root, const std::string& text, schema::Context& 
 const char* to_string(WallKind kind) { return name_of(kWallKinds, kind); }
 const char* to_string(FillKind kind) { return name_of(kFillKinds, kind); }
 const char* to_string(NormalDampingModel model) { return name_of(kDampingModels, model); }
+const char* to_string(wheel::CarcassSizing sizing) { return name_of(kCarcassSizings, sizing); }
+const char* to_string(wheel::FillPlacement placement) { return name_of(kFillPlacements, placement); }
 const char* to_string(RollingModel model) { return name_of(kRollingModels, model); }
 
 namespace {

@@ -44,6 +44,8 @@ const char* to_string(NormalDampingModel model);
 const char* to_string(RollingModel model);
 const char* to_string(wheel::CarcassModel model);
 const char* to_string(wheel::LinkLaw law);
+const char* to_string(wheel::CarcassSizing sizing);
+const char* to_string(wheel::FillPlacement placement);
 const char* to_string(wheel::TestMode mode);
 
 }  // namespace pfw::io

@@ -12,6 +12,7 @@
 #include "run/charge_report.hpp"
 #include "run/run_loop.hpp"
 #include "run/timing_report.hpp"
+#include "wheel/carcass_sizing.hpp"
 
 namespace pfw::run {
 
@@ -254,6 +255,28 @@ nlohmann::json carcass_json(const wheel::Carcass& c, const wheel::CarcassConfig&
   return j;
 }
 
+// The carcass's size as used (carcass.sizing from_fill derives it: docs/wheel.md)
+// and how full the fill makes it: the continuous meridian's volume, not the mesh's.
+nlohmann::json carcass_geometry_json(const wheel::WheelRunConfig& cfg, const wheel::WheelModel& model) {
+  const wheel::MeridianArc arc =
+      wheel::meridian_arc(cfg.rim.radius_m, cfg.carcass.bead_half_width_m, cfg.carcass.outer_radius_m);
+  const double volume = arc.enclosed_volume_m3();
+  const double r = model.sphere_radius_m;
+  const double charge = static_cast<double>(model.spheres) * 4.0 / 3.0 * units::kPi * r * r * r;
+  nlohmann::json j{{"sizing", io::to_string(cfg.carcass.sizing)},
+                   {"outer_radius_m", arc.tread_radius_m},
+                   {"bead_half_width_m", arc.bead_half_width_m},
+                   {"section_width_m", arc.max_width_m()},
+                   {"meridian_length_m", arc.length_m()},
+                   {"taut_outer_radius_m", arc.taut_tread_radius_m()},
+                   {"enclosed_volume_m3", volume},
+                   {"solid_fraction_at_full", cfg.fill.full_charge_volume_m3() / volume},
+                   {"solid_fraction", charge / volume},
+                   {"fill_placement", io::to_string(cfg.fill.placement)}};
+  if (cfg.fill.placement == wheel::FillPlacement::random) j["fill_relaxation_sweeps"] = model.fill_relaxation_sweeps;
+  return j;
+}
+
 // The chosen estimator's model (the PIA: the thesis's), with the PIA and the
 // timefit side by side and whether the PIA's is within its certified range.
 nlohmann::json identified_json(const ident::IdentResult& r) {
@@ -396,6 +419,7 @@ DropRunResult DropRun::execute() {
                {"fill_pct", cfg_.fill.fill_pct},
                {"carcass_model", io::to_string(cfg_.carcass.model)},
                {"carcass", carcass_json(drop.carcass(), cfg_.carcass)},
+               {"carcass_geometry", carcass_geometry_json(cfg_, model)},
                {"sphere_radius_m", model.sphere_radius_m},
                {"time_step_s", sim.step_s()},
                {"release_time_s", drop.release_time_s()},

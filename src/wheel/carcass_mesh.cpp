@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/units.hpp"
+#include "wheel/carcass_sizing.hpp"
 #include "wheel/chainmail.hpp"
 
 namespace pfw::wheel {
@@ -21,12 +22,10 @@ CarcassMesh make_carcass_mesh(const CarcassGeometry& g) {
       !(std::fabs(g.out_of_round_amplitude_m) < ro - rr))
     throw std::invalid_argument("carcass: the out-of-round order must be >= 0 and its amplitude below the outer "
                                 "radius minus the rim's");
-  // The circle through (rr, -b), (tread, 0), (rr, b) in the (radius, z)
-  // plane, its centre on z = 0: (tread - rc)^2 = (rr - rc)^2 + b^2.
   struct Arc { double rc, rho, phi_max; };
   const auto arc_of = [rr, b](double tread) {
-    const double rc = (tread * tread - rr * rr - b * b) / (2.0 * (tread - rr));
-    return Arc{rc, tread - rc, std::atan2(b, rr - rc)};  // phi_max in (0, pi)
+    const MeridianArc a = meridian_arc(rr, b, tread);
+    return Arc{a.centre_radius_m, a.arc_radius_m, a.half_angle_rad};  // phi_max in (0, pi)
   };
   CarcassMesh m;
   const Arc smallest = arc_of(out_of_round ? ro - std::fabs(g.out_of_round_amplitude_m) : ro);

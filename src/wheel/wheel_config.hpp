@@ -6,6 +6,7 @@
 // sources of the defaults are in docs/wheel.md.
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,26 @@ enum class CarcassModel {
 //                  stiffness (compliant links, chainmail.hpp).
 enum class LinkLaw { step_limited, ring_geometry };
 
+// How the carcass's size is set (docs/wheel.md, "The carcass sized from its fill"):
+//   as_given   outer_radius_m and bead_half_width_m as written (the 24 in
+//              tread and the ASSUMED 8 in between the beads);
+//   from_fill  from the thesis's facts: the section ground_width_m wide
+//              (10-11 in) that holds the 100 % fill, 21,053 spheres of 0.5 in,
+//              at full_solid_fraction ("the most the carcass and rim take");
+//              the loader derives outer_radius_m and bead_half_width_m
+//              (carcass_sizing.hpp), and the outer diameter is a check.
+enum class CarcassSizing { as_given, from_fill };
+
+// Where the fill's spheres start:
+//   lattice  the lowest sites of a face-centred cubic lattice (the present fill);
+//   random   a relaxed random packing of the whole section (fill_packing.hpp),
+//            for fills the lattice cannot place (a reduced wheel's large
+//            spheres in a carcass sized to its fill).
+enum class FillPlacement { lattice, random };
+
+// 100 % fill of the thesis's wheel: 21,053 spheres of 0.5 in (thesis 2.4.2).
+inline constexpr std::int64_t kThesisFullCount = 21053;
+
 // drop: the rolling drop test. spin: the hold only, the wheel never
 // released: once the hold is ready (steady, or spin_max_s), the charge is
 // measured over charge_revolutions whole revolutions (core/charge_measures.hpp)
@@ -45,6 +66,14 @@ struct CarcassConfig {
   // a common width of 10 in ATV rims; the thesis gives no bead position, only
   // a 10-11 in ground width.
   double bead_half_width_m = 0.1016;
+  // carcass.sizing from_fill: the section's width and the full pack's solid
+  // fraction. 10.5 in: the middle of the thesis's 10-11 in ground width
+  // (Table 3-5). 0.60: ASSUMED, equal spheres poured and shaken into a
+  // container, between random loose packing (0.555) and random close packing
+  // (0.64) (Onoda & Liniger 1990; Scott & Kilgour 1969); the thesis gives none.
+  CarcassSizing sizing = CarcassSizing::as_given;
+  double ground_width_m = 0.2667;
+  double full_solid_fraction = 0.60;
   int segments_around = 64;
   int segments_meridian = 24;
   // In-plane shear of the mail (carcass_mesh.hpp): 0 none (a quad net is a
@@ -103,12 +132,19 @@ struct FillConfig {
   std::string material = "pp";
   double fill_pct = 90.0;  // % of max_count (thesis: 80 and 90 %)
   // 100 % fill: 21,053 spheres, the most the carcass and rim take (thesis).
-  std::int64_t max_count = 21053;
+  std::int64_t max_count = kThesisFullCount;
   // The sphere radius at max_count = 21,053 (0.5 in spheres). A reduced wheel
   // (smaller max_count) keeps the wheel's size and the charge's volume and
   // mass: radius = sphere_radius_m (21053 / max_count)^(1/3).
   double sphere_radius_m = 0.00635;
   double lattice_jitter_fraction = 0.02;  // of the radius, uniform +-, seeded
+  FillPlacement placement = FillPlacement::lattice;
+  // The solid volume of the 100 % fill, m^3: kThesisFullCount spheres of
+  // sphere_radius_m (a reduced wheel keeps it: its spheres are larger).
+  double full_charge_volume_m3() const {
+    return static_cast<double>(kThesisFullCount) * 4.0 / 3.0 * std::numbers::pi * sphere_radius_m *
+           sphere_radius_m * sphere_radius_m;
+  }
 };
 
 struct PadConfig {

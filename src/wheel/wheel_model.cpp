@@ -10,6 +10,7 @@
 #include "common/input_error.hpp"
 #include "common/units.hpp"
 #include "core/splitmix64.hpp"
+#include "wheel/fill_packing.hpp"
 
 namespace pfw::wheel {
 
@@ -83,6 +84,49 @@ bool inside_meridian(double rho, double z, const std::vector<std::pair<double, d
   }
   return in;
 }
+
+// The fill lattice: the sites of a face-centred cubic lattice (nearest
+// neighbours 2.08 r apart, so the +-2 % jitter never makes two spheres touch)
+// inside the closed meridian section by at least r + 2 % of r, lowest first
+// along gravity at the start pose (the wheel filled at rest), in the
+// reference frame.
+std::vector<k::Vec3> lattice_sites(const CarcassMesh& mesh, double rim_r, double b, double r, double jit,
+                                   const Vec3Array& gravity_mps2, const RimPose& start) {
+  const double nn = 2.0 * r * 1.04;
+  const double a = nn * std::sqrt(2.0);  // FCC cube edge
+  const double margin = r + 0.02 * r + jit;
+  const double rc = mesh.arc_centre_radius_m, rho_arc = mesh.arc_radius_m;
+  const double rmax = rc + rho_arc;
+  const auto inside = [&](k::Vec3 p) {
+    const double rho = std::hypot(p.x, p.y);
+    if (rho < rim_r + margin) return false;
+    if (std::fabs(p.z) > b + rho_arc) return false;
+    return std::hypot(rho - rc, p.z) < rho_arc - margin;
+  };
+  const k::Vec3 g{gravity_mps2[0], gravity_mps2[1], gravity_mps2[2]};
+  const k::Vec3 down = k::norm(g) > 0.0 ? (1.0 / k::norm(g)) * g : k::Vec3{0, -1, 0};
+  struct Site { double height; long key; k::Vec3 x0; };
+  std::vector<Site> sites;
+  const long nc = static_cast<long>(std::ceil(rmax / a)) + 1;
+  const k::Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (long i = -nc; i <= nc; ++i)
+    for (long j = -nc; j <= nc; ++j)
+      for (long kz = -nc; kz <= nc; ++kz)
+        for (int q = 0; q < 4; ++q) {
+          const k::Vec3 x0{a * (static_cast<double>(i) + basis[q].x), a * (static_cast<double>(j) + basis[q].y),
+                           a * (static_cast<double>(kz) + basis[q].z)};
+          if (!inside(x0)) continue;
+          const k::Vec3 x = start.place(x0);
+          sites.push_back({-k::dot(x - start.centre_m, down), ((i * 1009 + j) * 1009 + kz) * 4 + q, x0});
+        }
+  std::sort(sites.begin(), sites.end(), [](const Site& p, const Site& q) {
+    return p.height != q.height ? p.height < q.height : p.key < q.key;
+  });
+  std::vector<k::Vec3> out;
+  out.reserve(sites.size());
+  for (const Site& s : sites) out.push_back(s.x0);
+  return out;
+}
 }  // namespace
 
 CarcassGeometry carcass_geometry(const WheelRunConfig& cfg) {
@@ -99,7 +143,7 @@ CarcassGeometry carcass_geometry(const WheelRunConfig& cfg) {
 }
 
 double fill_sphere_radius_m(const FillConfig& f) {
-  return f.sphere_radius_m * std::cbrt(21053.0 / static_cast<double>(f.max_count));
+  return f.sphere_radius_m * std::cbrt(static_cast<double>(kThesisFullCount) / static_cast<double>(f.max_count));
 }
 
 WheelModel build_wheel(const WheelRunConfig& cfg, const RimPose& start) {
@@ -141,59 +185,48 @@ WheelModel build_wheel(const WheelRunConfig& cfg, const RimPose& start) {
                     format_number(cfg.drop.sample_rate_hz) + " Hz sample: " + format_number(ts.step_s) + " s";
   out.time_step = ts;
 
-  // Fill: a face-centred cubic lattice (nearest neighbours 2.08 r apart, so
-  // the +-2 % jitter never makes two spheres touch), the sites inside the
-  // closed meridian section by at least r + 2 % of r, lowest first along
-  // gravity at the start pose (the wheel filled at rest), seeded jitter.
-  const double jit = cfg.fill.lattice_jitter_fraction * r;
-  const double nn = 2.0 * r * 1.04;
-  const double a = nn * std::sqrt(2.0);  // FCC cube edge
-  const double margin = r + 0.02 * r + jit;
-  const double rc = mesh.arc_centre_radius_m, rho_arc = mesh.arc_radius_m;
-  const double rim_r = cfg.rim.radius_m, b = cfg.carcass.bead_half_width_m;
-  const double rmax = rc + rho_arc;
-  const auto inside = [&](k::Vec3 p) {
-    const double rho = std::hypot(p.x, p.y);
-    if (rho < rim_r + margin) return false;
-    if (std::fabs(p.z) > b + rho_arc) return false;
-    return std::hypot(rho - rc, p.z) < rho_arc - margin;
-  };
-  const k::Vec3 g{cfg.gravity_mps2[0], cfg.gravity_mps2[1], cfg.gravity_mps2[2]};
-  const k::Vec3 down = k::norm(g) > 0.0 ? (1.0 / k::norm(g)) * g : k::Vec3{0, -1, 0};
-  struct Site { double height; long key; k::Vec3 x0; };
-  std::vector<Site> sites;
-  const long nc = static_cast<long>(std::ceil(rmax / a)) + 1;
-  const k::Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  for (long i = -nc; i <= nc; ++i)
-    for (long j = -nc; j <= nc; ++j)
-      for (long kz = -nc; kz <= nc; ++kz)
-        for (int q = 0; q < 4; ++q) {
-          const k::Vec3 x0{a * (static_cast<double>(i) + basis[q].x), a * (static_cast<double>(j) + basis[q].y),
-                           a * (static_cast<double>(kz) + basis[q].z)};
-          if (!inside(x0)) continue;
-          const k::Vec3 x = start.place(x0);
-          sites.push_back({-k::dot(x - start.centre_m, down), ((i * 1009 + j) * 1009 + kz) * 4 + q, x0});
-        }
-  std::sort(sites.begin(), sites.end(), [](const Site& p, const Site& q) {
-    return p.height != q.height ? p.height < q.height : p.key < q.key;
-  });
-  out.fill_sites = static_cast<std::int64_t>(sites.size());
   const auto n = static_cast<std::int64_t>(std::llround(cfg.fill.fill_pct / 100.0 * static_cast<double>(cfg.fill.max_count)));
   if (n < 1)
     throw InputError(cfg.source_file, "fill.fill_pct", format_number(cfg.fill.fill_pct),
                      "gives no sphere at max_count " + std::to_string(cfg.fill.max_count));
-  if (n > out.fill_sites)
-    throw InputError(cfg.source_file, "fill.fill_pct", format_number(cfg.fill.fill_pct),
-                     "asks for " + std::to_string(n) + " spheres of radius " + format_number(r) +
-                         " m; the carcass holds only " + std::to_string(out.fill_sites) +
-                         " without overlap at the start (lower fill_pct or max_count)");
+  const double jit = cfg.fill.placement == FillPlacement::lattice ? cfg.fill.lattice_jitter_fraction * r : 0.0;
+  const double rim_r = cfg.rim.radius_m, b = cfg.carcass.bead_half_width_m;
+  const k::Vec3 g{cfg.gravity_mps2[0], cfg.gravity_mps2[1], cfg.gravity_mps2[2]};
+  std::vector<k::Vec3> sites;  // the first n are filled
+  if (cfg.fill.placement == FillPlacement::lattice) {
+    sites = lattice_sites(mesh, rim_r, b, r, jit, cfg.gravity_mps2, start);
+    out.fill_sites = static_cast<std::int64_t>(sites.size());
+    if (n > out.fill_sites)
+      throw InputError(cfg.source_file, "fill.fill_pct", format_number(cfg.fill.fill_pct),
+                       "asks for " + std::to_string(n) + " spheres of radius " + format_number(r) +
+                           " m; the carcass holds only " + std::to_string(out.fill_sites) +
+                           " on the fill lattice without overlap at the start (lower fill_pct or max_count, or set "
+                           "fill.placement random)");
+  } else {
+    // Room for the meshes' flat faces inside the circles they stand for:
+    // the sagitta of a meridian segment and of a segment around at the tread.
+    const double pi = units::kPi;
+    const double margin = mesh.arc_radius_m * (1.0 - std::cos(mesh.arc_half_angle_rad / mesh.meridian_segments)) +
+                          (mesh.arc_centre_radius_m + mesh.arc_radius_m) * (1.0 - std::cos(pi / mesh.around));
+    try {
+      const RandomPack pack = random_pack({rim_r, mesh.arc_centre_radius_m, mesh.arc_radius_m, margin},
+                                          static_cast<std::size_t>(n), r, cfg.time.seed);
+      sites = pack.centres_m;
+      out.fill_sites = n;
+      out.fill_relaxation_sweeps = pack.sweeps;
+    } catch (const std::invalid_argument& e) {
+      throw InputError(cfg.source_file, "fill.fill_pct", format_number(cfg.fill.fill_pct),
+                       "asks for " + std::to_string(n) + " spheres (fill.placement random): " + e.what() +
+                           " (lower fill_pct or raise max_count)");
+    }
+  }
   Particles p;
   p.resize(static_cast<std::size_t>(n));
   SplitMix64 rng{cfg.time.seed};
   const double density = mats.material(sphere_mat).density_kg_per_m3;
   const double spin = start.omega_radps;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
-    k::Vec3 x0 = sites[i].x0;
+    k::Vec3 x0 = sites[i];
     if (jit > 0.0) x0 += k::Vec3{rng.uniform(-jit, jit), rng.uniform(-jit, jit), rng.uniform(-jit, jit)};
     const k::Vec3 x = start.place(x0);
     const k::Vec3 v = start.velocity_at(x);  // the charge starts with the rim's rigid motion

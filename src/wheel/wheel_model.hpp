@@ -24,7 +24,8 @@ struct WheelModel {
   int steps_per_sample = 1;
   double sphere_radius_m = 0, sphere_mass_kg = 0, charge_mass_kg = 0;
   std::int64_t spheres = 0;
-  std::int64_t fill_sites = 0;                 // lattice sites that fit: the fill's capacity
+  std::int64_t fill_sites = 0;                 // lattice sites that fit: the fill's capacity (random: the fill)
+  int fill_relaxation_sweeps = 0;              // fill.placement random: the packing's sweeps
 };
 
 // Geometry of the wheel in the reference pose.

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "common/input_error.hpp"
 #include "io/config_load.hpp"
+#include "wheel/carcass_sizing.hpp"
 #include "test_util.hpp"
 
 namespace pfw::io {
@@ -458,6 +461,53 @@ TEST(WheelConfig, CarcassShapeIngredientKeys) {
     ADD_FAILURE() << "a lock angle of 90 degrees was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(e.where().find("carcass.shear_lock_angle_deg"), std::string::npos) << e.what();
+  }
+}
+
+// carcass.sizing: as_given by default (the file's geometry); from_fill
+// derives the tread and the beads from the width and the full fill. A --set
+// of the sizing drops the file's geometry keys; the same keys given in the
+// file or by --set beside from_fill are refused, as is a width that cannot
+// hold the fill.
+TEST(WheelConfig, CarcassSizingKeys) {
+  const auto small = std::filesystem::path(PFW_SOURCE_DIR) / "configs/rdt/small.yaml";
+  const wheel::WheelRunConfig d = load_wheel_config(small);
+  EXPECT_EQ(d.carcass.sizing, wheel::CarcassSizing::as_given);
+  EXPECT_EQ(d.carcass.outer_radius_m, 0.3048);
+  EXPECT_EQ(d.fill.placement, wheel::FillPlacement::lattice);
+  const wheel::WheelRunConfig c = load_wheel_config(small, {"carcass.sizing=from_fill", "fill.placement=random"});
+  const wheel::MeridianArc arc =
+      wheel::size_arc_to_hold(0.127, 0.2667, wheel::FillConfig{}.full_charge_volume_m3() / 0.60);
+  EXPECT_EQ(c.carcass.outer_radius_m, arc.tread_radius_m);
+  EXPECT_EQ(c.carcass.bead_half_width_m, arc.bead_half_width_m);
+  EXPECT_NEAR(c.carcass.outer_radius_m, 0.2739, 5e-5);  // 21.57 in (tests/wheel/test_carcass_sizing.cpp)
+  EXPECT_EQ(c.fill.placement, wheel::FillPlacement::random);
+  const auto refused = [&](const std::vector<std::string>& sets, const std::string& where, const std::string& rule) {
+    try {
+      load_wheel_config(small, sets);
+      ADD_FAILURE() << "accepted: " << sets.back();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), where) << e.what();
+      EXPECT_NE(e.rule().find(rule), std::string::npos) << e.what();
+    }
+  };
+  refused({"carcass.outer_radius_m=0.3", "carcass.sizing=from_fill"}, "carcass.outer_radius_m",
+          "applies only when sizing is as_given");
+  refused({"carcass.ground_width_m=0.25"}, "carcass.ground_width_m", "applies only when sizing is from_fill");
+  refused({"carcass.sizing=from_fill", "carcass.ground_width_m=0.1"}, "carcass.ground_width_m",
+          "cannot hold the 100 % fill");
+  refused({"fill.placement=poured"}, "fill.placement", "one of lattice, random");
+  // The file itself giving its geometry beside from_fill.
+  std::ifstream in(small);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("  model: chainmail");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "  sizing: from_fill\n");
+  try {
+    load_wheel_config_text(text, small, {});
+    ADD_FAILURE() << "a file's outer radius beside sizing from_fill was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "carcass.outer_radius_m") << e.what();
   }
 }
 
