@@ -431,11 +431,11 @@ struct WheelSchema {
                 "half the bead-to-bead distance, m (ASSUMED 4 in)")
         .when({"as_given"})
         .number("ground_width_m", &wheel::CarcassConfig::ground_width_m, Need::optional, gt(0),
-                "sizing from_fill: the section's width along the axle, m (thesis: 10-11 in)")
+                "the section's width along the axle, m (thesis: 10-11 in ground width)")
         .when({"from_fill"})
         .number("full_solid_fraction", &wheel::CarcassConfig::full_solid_fraction, Need::optional,
                 open_closed(0, 0.74),
-                "sizing from_fill: solid fraction of the 100 % fill in the carcass (ASSUMED 0.60: a poured "
+                "solid fraction of the 100 % fill in the carcass (ASSUMED 0.60: a poured "
                 "random pack, between loose 0.555 and close 0.64)")
         .when({"from_fill"})
         .integer("segments_around", &wheel::CarcassConfig::segments_around, Need::optional, 8,

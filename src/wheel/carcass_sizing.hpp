@@ -6,7 +6,7 @@
 //   - 100 % fill is 21,053 spheres of 0.5 in, "the most the carcass and rim
 //     take" (thesis 2.4.2): the carcass's volume is the charge's solid volume
 //     over the solid fraction of a full pack;
-//   - the ground width is 10-11 in (thesis Table 3-5): the section's width.
+//   - the ground width is 10-11 in (thesis Table 3-1): the section's width.
 // Two facts fix the arc's two free numbers (tread radius, bead position); the
 // outer diameter (22-24 in) is then a check, not an input.
 namespace pfw::wheel {

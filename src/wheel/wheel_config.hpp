@@ -68,7 +68,7 @@ struct CarcassConfig {
   double bead_half_width_m = 0.1016;
   // carcass.sizing from_fill: the section's width and the full pack's solid
   // fraction. 10.5 in: the middle of the thesis's 10-11 in ground width
-  // (Table 3-5). 0.60: ASSUMED, equal spheres poured and shaken into a
+  // (Table 3-1). 0.60: ASSUMED, equal spheres poured and shaken into a
   // container, between random loose packing (0.555) and random close packing
   // (0.64) (Onoda & Liniger 1990; Scott & Kilgour 1969); the thesis gives none.
   CarcassSizing sizing = CarcassSizing::as_given;

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "common/input_error.hpp"
+#include "io/candidates_file.hpp"
 #include "io/config_load.hpp"
 #include "wheel/carcass_sizing.hpp"
 #include "test_util.hpp"
@@ -402,6 +403,23 @@ TEST(WheelConfig, TheShippedConfigsLoad) {
     ++n;
   }
   EXPECT_EQ(n, 9);  // eight thesis conditions and small.yaml
+}
+
+// Every candidates file under configs/candidates/ reads, and each of its
+// candidates loads on small.yaml at the 3,000 spheres the files are run at.
+TEST(WheelConfig, TheShippedCandidatesLoad) {
+  int n = 0;
+  const auto root = std::filesystem::path(PFW_SOURCE_DIR);
+  for (const auto& e : std::filesystem::directory_iterator(root / "configs/candidates")) {
+    if (e.path().extension() != ".yaml") continue;
+    for (const Candidate& c : read_candidates_file(e.path())) {
+      std::vector<std::string> sets{"fill.max_count=3000"};
+      sets.insert(sets.end(), c.set.begin(), c.set.end());
+      EXPECT_NO_THROW(load_wheel_config(root / "configs/rdt/small.yaml", sets)) << e.path() << ": " << c.name;
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 2);
 }
 
 // The rig's chassis compliance: off by default, read when given, and a
