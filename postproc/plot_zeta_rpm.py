@@ -15,9 +15,15 @@ thesis's Table 4-1), and writes one PNG (default SWEEP_OUT/zeta_vs_rpm.png):
 
 A second panel shows fd the same way (the thesis's 3-4 Hz at every speed).
 
+`--where COLUMN=VALUE` (repeatable) keeps the runs whose sweep.csv column
+equals VALUE, so that one model of a `pfwheel extend` folder (whose sweep
+holds the baseline and every candidate) can be drawn alone; an empty VALUE
+keeps the runs that did not set the column (an extend's baseline).
+
 Usage:
   /usr/bin/python3 postproc/plot_zeta_rpm.py out/rdt_sweep
   /usr/bin/python3 postproc/plot_zeta_rpm.py out/rdt_sweep --measured my_table.csv --out zeta.png
+  /usr/bin/python3 postproc/plot_zeta_rpm.py out/extend_x --where carcass.sizing=from_fill --title "from_fill"
 """
 import argparse
 import csv
@@ -36,14 +42,22 @@ def number(row, key):
         return float("nan")
 
 
-def read_simulated(sweep_out):
+def read_simulated(sweep_out, where=()):
     path = os.path.join(sweep_out, "sweep.csv")
     if not os.path.isfile(path):
         sys.exit(f"plot_zeta_rpm.py: {path}: no such file (give the --out folder of a pfwheel sweep)")
     import json
     out = []
     with open(path, newline="") as f:
-        for r in csv.DictReader(f):
+        reader = csv.DictReader(f)
+        for column, _ in where:
+            if column not in (reader.fieldnames or []):
+                print(f"plot_zeta_rpm.py: --where {column}=...: {path} has no column '{column}' "
+                      f"(columns: {', '.join(reader.fieldnames or [])})", file=sys.stderr)
+                sys.exit(2)
+        for r in reader:
+            if any(r[column] != value for column, value in where):
+                continue
             if r.get("status") != "completed" or not math.isfinite(number(r, "zeta")):
                 continue
             fill, rpm = number(r, "fill.fill_pct"), number(r, "wheel_test.rpm")
@@ -52,8 +66,13 @@ def read_simulated(sweep_out):
                     summary = json.load(s)
                 fill = fill if math.isfinite(fill) else float(summary["fill_pct"])
                 rpm = rpm if math.isfinite(rpm) else float(summary["rpm"])
+            # An ensemble's row is the mean of its drops, with no certification of its own.
+            drops = number(r, "drops")
+            ensemble = math.isfinite(drops) and drops > 1
             out.append({"fill": fill, "rpm": rpm, "zeta": number(r, "zeta"), "fd": number(r, "fd_hz"),
-                        "certified": number(r, "pia_certified") == 1.0, "timefit_zeta": number(r, "timefit_zeta")})
+                        "ensemble": ensemble,
+                        "certified": None if ensemble else number(r, "pia_certified") == 1.0,
+                        "timefit_zeta": number(r, "timefit_zeta")})
     return out
 
 
@@ -75,11 +94,22 @@ def main(argv=None):
     ap.add_argument("--measured", default=MEASURED,
                     help="measured table in the format of configs/measured/rdt_parameters.csv (default: that file)")
     ap.add_argument("--out", help="PNG to write (default SWEEP_OUT/zeta_vs_rpm.png)")
+    ap.add_argument("--where", action="append", default=[], metavar="COLUMN=VALUE",
+                    help="keep only the runs whose sweep.csv COLUMN is VALUE (repeatable; empty VALUE: not set)")
+    ap.add_argument("--title", help="the figure's title (default: a description of what it shows)")
     args = ap.parse_args(argv)
-    sim = read_simulated(args.sweep_out)
+    where = []
+    for w in args.where:
+        if "=" not in w or w.startswith("="):
+            print(f"plot_zeta_rpm.py: --where {w}: must be COLUMN=VALUE", file=sys.stderr)
+            return 2
+        column, value = w.split("=", 1)
+        where.append((column, value))
+    sim = read_simulated(args.sweep_out, where)
     meas = read_measured(args.measured)
     if not sim:
-        sys.exit(f"plot_zeta_rpm.py: {args.sweep_out}/sweep.csv has no completed drop test with an identified zeta")
+        sys.exit(f"plot_zeta_rpm.py: {args.sweep_out}/sweep.csv has no completed drop test with an identified zeta"
+                 + (" among the runs --where keeps" if where else ""))
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -106,7 +136,10 @@ def main(argv=None):
             ax.errorbar(rpms, mean, yerr=sd, color=c, lw=1.5, capsize=3, label=f"{fill:g} % simulated (mean ± sd)")
             for r in rpms:
                 for s in groups[r]:
-                    ax.plot(r, s[key], "o", color=c, ms=5, mfc=c if s["certified"] else "white", alpha=0.8)
+                    if s["ensemble"]:
+                        ax.plot(r, s[key], "D", color=c, ms=5, mfc="lightgrey", alpha=0.8)
+                    else:
+                        ax.plot(r, s[key], "o", color=c, ms=5, mfc=c if s["certified"] else "white", alpha=0.8)
                     if key == "zeta" and math.isfinite(s["timefit_zeta"]):
                         ax.plot(r, s["timefit_zeta"], "x", color=c, ms=5)
         ax.set_xlabel("wheel speed (rpm)")
@@ -118,15 +151,20 @@ def main(argv=None):
                  color="grey", va="bottom")
     handles, labels = axes[0].get_legend_handles_labels()
     from matplotlib.lines import Line2D
-    handles += [Line2D([], [], marker="o", ls="", color="k", label="one drop, PIA certified"),
-                Line2D([], [], marker="o", ls="", color="k", mfc="white", label="one drop, PIA not certified"),
-                Line2D([], [], marker="x", ls="", color="k", label="one drop, timefit ζ")]
+    if any(not s["ensemble"] for s in sim):
+        handles += [Line2D([], [], marker="o", ls="", color="k", label="one drop, PIA certified"),
+                    Line2D([], [], marker="o", ls="", color="k", mfc="white", label="one drop, PIA not certified")]
+    if any(math.isfinite(s["timefit_zeta"]) for s in sim):
+        handles.append(Line2D([], [], marker="x", ls="", color="k", label="one drop, timefit ζ"))
+    if any(s["ensemble"] for s in sim):
+        handles.append(Line2D([], [], marker="D", ls="", color="k", mfc="lightgrey",
+                              label="one run: the mean of its ensemble's drops (PIA)"))
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
-    fig.suptitle("Damping and frequency against speed: simulated drops beside the thesis's table")
+    fig.suptitle(args.title or "Damping and frequency against speed: simulated drops beside the thesis's table")
     fig.tight_layout(rect=(0, 0.1, 1, 0.95))
     out = args.out or os.path.join(args.sweep_out, "zeta_vs_rpm.png")
     fig.savefig(out, dpi=120)
-    print(f"wrote {out}: {len(sim)} simulated drops, {len(meas)} measured conditions")
+    print(f"wrote {out}: {len(sim)} simulated runs, {len(meas)} measured conditions")
     return 0
 
 
