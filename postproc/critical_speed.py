@@ -30,7 +30,8 @@ fitted by least squares (scipy's curve_fit); Fr_c and its uncertainty (the
 fit's standard error combined with half the interval between the two drops
 that bracket Fr_c, which the data cannot resolve),
 where there are at least 5 drops whose zeta the PIA certifies
-(pia_certified 1; the others are left out and counted), Fr_c lies inside
+(pia_certified 1; the others are left out and counted; each drop of an
+ensemble is a point, with its own flag, from its ensemble.json), Fr_c lies inside
 them, the fit determines it, and zeta falls through the step (z_lo < z_hi:
 the thesis's reading); otherwise the entry says which of these failed, and
 gives no estimate.
@@ -129,6 +130,14 @@ def read_rows(sweep_out, max_pack=None):
                 r["_g"] = round(w * w * rr / fr, 6)
             if not math.isfinite(r["_fill"]) and max_pack and isinstance(s.get("particles"), int):
                 r["_fill"] = round(100.0 * s["particles"] / max_pack, 3)
+        # An ensemble (wheel_test.ensemble_drops): its row holds the drops'
+        # mean, which has no certification of its own; the drop estimator
+        # takes each drop with its own flags from ensemble.json.
+        if r.get("status") == "completed" and math.isfinite(number(r, "drops")):
+            with open(os.path.join(sweep_out, "points", r["task"], "ensemble.json")) as f:
+                e = json.load(f)
+            r["_drops"] = [(float(d["identified"]["zeta"]), bool(d["identified"]["pia"]["certified"]))
+                           for d in e.get("drops", []) if isinstance(d.get("identified"), dict)]
         r["_R"] = number(r, "charge_reference_radius_m")
         if not math.isfinite(r["_R"]):
             r["_R"] = R_DEFAULT_M
@@ -225,12 +234,16 @@ def drop_estimates(rows):
                 number(r, "charge_fraction_corotating")):
             key = (r["_fill"], r["_g"])
             groups.setdefault(key, [])
-            # A zeta the PIA reports outside its certified range (pia_certified
-            # 0: above 0.3, or at its filter's floor) is not a result: left out.
-            if number(r, "pia_certified") == 0.0:
-                uncertified.setdefault(key, []).append(r["_fr"])
-            else:
-                groups[key].append((r["_fr"], number(r, "zeta")))
+            # One point per drop: a plain drop's row, or each drop of an ensemble.
+            drops = r["_drops"] if "_drops" in r else [(number(r, "zeta"), number(r, "pia_certified") != 0.0)]
+            for zeta, certified in drops:
+                # A zeta the PIA does not certify (outside 0 < zeta <= 0.3, at
+                # its filter's floor, or where the timefit reads another
+                # model) is not a result: left out.
+                if not certified:
+                    uncertified.setdefault(key, []).append(r["_fr"])
+                else:
+                    groups[key].append((r["_fr"], zeta))
     out = []
     for (fill, g), pts in sorted(groups.items()):
         pts.sort()

@@ -18,6 +18,7 @@
 #include "common/input_error.hpp"
 #include "diagnose/diagnose.hpp"
 #include "ident/identify.hpp"
+#include "ident/ident_json.hpp"
 #include "io/record_h5.hpp"
 
 namespace pfw::cli {
@@ -57,6 +58,7 @@ json record_json(const ident::IdentResult& r, const ident::Record& rec) {
   pia["certified"] = r.pia_certified;
   pia["at_filter_floor"] = r.pia_at_filter_floor;
   pia["filter_floor_alpha_per_s"] = r.pia_filter_floor_alpha_per_s;
+  pia["timefit_agreement"] = ident::agreement_json(r.agreement);
   if (!r.pia_note.empty()) pia["note"] = r.pia_note;
   j["pia"] = pia;
   const auto& t = r.timefit;

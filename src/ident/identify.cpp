@@ -57,6 +57,26 @@ PiaTrust pia_trust(const LsdofParams& p, double cutoff_hz, double filter_floor_a
   return t;
 }
 
+EstimatorAgreement estimators_agree(const LsdofParams& pia, const TimefitResult& tf) {
+  EstimatorAgreement a;
+  const LsdofParams& t = tf.params;
+  if (!tf.converged || !(t.zeta > 0.0) || !(t.fd_hz > 0.0)) return a;
+  a.checked = true;
+  a.zeta_relative_difference = std::abs(pia.zeta - t.zeta) / t.zeta;
+  a.fd_relative_difference = std::abs(pia.fd_hz - t.fd_hz) / t.fd_hz;
+  a.agree = a.zeta_relative_difference <= kAgreeZetaRelative && a.fd_relative_difference <= kAgreeFdRelative;
+  if (!a.agree) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "the PIA (zeta %.3g, fd %.3g Hz) and the timefit (zeta %.3g, fd %.3g Hz) differ by more than "
+                  "their certified errors (zeta %.0f %%, fd %.1f %%): the record is not an LSDOF decay the "
+                  "certified set covers",
+                  pia.zeta, pia.fd_hz, t.zeta, t.fd_hz, 100 * kAgreeZetaRelative, 100 * kAgreeFdRelative);
+    a.note = b;
+  }
+  return a;
+}
+
 IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* trace) {
   opt.validate();
   validate_record(rec);
@@ -106,10 +126,6 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
     const auto smeared = signal::sosfiltfilt(sos, impulse);
     const std::vector<double> w(smeared.begin() + std::ptrdiff_t(res.impact.index), smeared.end());
     res.pia_filter_floor_alpha_per_s = run_pia(w, res.fs_hz, res.mass_kg).params.alpha_per_s;
-    const PiaTrust trust = pia_trust(res.pia.params, opt.cutoff_hz, res.pia_filter_floor_alpha_per_s);
-    res.pia_certified = trust.certified;
-    res.pia_at_filter_floor = trust.at_filter_floor;
-    res.pia_note = trust.note;
   }
   TimefitInput tin;
   tin.accel = &rec.accel_mps2;
@@ -121,6 +137,11 @@ IdentResult identify(const Record& rec, const IdentOptions& opt, IdentTrace* tra
   tin.sos = sos;
   tin.mass_kg = res.mass_kg;
   res.timefit = run_timefit(tin);
+  const PiaTrust trust = pia_trust(res.pia.params, opt.cutoff_hz, res.pia_filter_floor_alpha_per_s);
+  res.agreement = estimators_agree(res.pia.params, res.timefit);
+  res.pia_certified = trust.certified && res.agreement.agree;
+  res.pia_at_filter_floor = trust.at_filter_floor;
+  res.pia_note = !trust.certified ? trust.note : res.agreement.note;
   if (trace) {
     trace->filtered = filtered;
     trace->envelope = signal::hilbert_envelope(window);

@@ -31,6 +31,23 @@ struct IdentOptions {
   void validate() const;
 };
 
+// Whether the PIA and the timefit read the same model. On the certified set
+// (docs/identification.md) the PIA's zeta is within 15 % and its fd within
+// 5 % of the truth, the timefit's zeta within 5 % and its fn within 2 % (its
+// fd within 2.5 %: zeta's 5 % moves sqrt(1 - zeta^2) by under 0.5 % up to
+// zeta 0.3). So on a record that set covers the two differ by at most the sum
+// of their errors, taken relative to the timefit's value: zeta by (0.15 +
+// 0.05) / 0.95 = 21 %, fd by (0.05 + 0.025) / 0.975 = 7.7 %. A larger
+// difference says that the record is not an LSDOF decay the set covers (a
+// ringing that grows, a response of two modes). Checked only where the
+// timefit converged to a decay (zeta > 0); otherwise checked is false.
+struct EstimatorAgreement {
+  bool checked = false, agree = true;
+  double zeta_relative_difference = 0, fd_relative_difference = 0;  // |pia - timefit| / timefit
+  std::string note;  // why they disagree; empty when they agree
+};
+inline constexpr double kAgreeZetaRelative = (0.15 + 0.05) / 0.95;
+inline constexpr double kAgreeFdRelative = (0.05 + 0.025) / 0.975;
 struct IdentResult {
   std::string file;
   Method method = Method::pia;
@@ -49,6 +66,10 @@ struct IdentResult {
   // filter's as much as the record's.
   double pia_filter_floor_alpha_per_s = 0;
   bool pia_certified = false, pia_at_filter_floor = false;
+  // The two estimators against each other (estimators_agree): a PIA inside
+  // its range on a record where the timefit reads another model is not
+  // certified either.
+  EstimatorAgreement agreement;
   std::string pia_note;  // why not certified; empty when it is
   const LsdofParams& chosen() const { return method == Method::timefit ? timefit.params : pia.params; }
 };
@@ -71,6 +92,8 @@ struct PiaTrust {
   std::string note;  // why not certified; empty when it is
 };
 PiaTrust pia_trust(const LsdofParams& p, double cutoff_hz, double filter_floor_alpha_per_s);
+
+EstimatorAgreement estimators_agree(const LsdofParams& pia, const TimefitResult& timefit);
 
 struct BatchStats {
   int n = 0;

@@ -7,6 +7,7 @@
 #include "common/input_error.hpp"
 #include "common/output_error.hpp"
 #include "common/units.hpp"
+#include "ident/ident_json.hpp"
 #include "io/config_load.hpp"
 #include "pfw/version.hpp"
 #include "run/charge_report.hpp"
@@ -292,6 +293,7 @@ nlohmann::json identified_json(const ident::IdentResult& r) {
   j["pia"]["certified"] = r.pia_certified;
   j["pia"]["at_filter_floor"] = r.pia_at_filter_floor;
   j["pia"]["filter_floor_alpha_per_s"] = r.pia_filter_floor_alpha_per_s;
+  j["pia"]["timefit_agreement"] = ident::agreement_json(r.agreement);
   if (!r.pia_note.empty()) j["pia"]["note"] = r.pia_note;
   j["timefit"] = params(r.timefit.params);
   j["timefit"]["converged"] = r.timefit.converged;

@@ -283,8 +283,14 @@ constexpr ResultColumn kResultColumns[] = {
     {"fd_hz_sd", "Hz", "ensemble: standard deviation of fd", "", "identified.fd_hz.sd"},
     {"k_N_per_m_sd", "N/m", "ensemble: standard deviation of k", "", "identified.k_N_per_m.sd"},
     {"drops", "1", "ensemble: drops identified", "", "identified.zeta.n"},
-    {"pia_certified", "1", "1: the PIA result is inside its certified range (0 < zeta <= 0.3, above its filter's floor)",
+    {"pia_certified", "1",
+     "1: the PIA result is inside its certified range (0 < zeta <= 0.3, above its filter's floor) and agrees with "
+     "the timefit within their certified errors",
      "identified.pia.certified", ""},
+    {"pia_agrees_with_timefit", "1",
+     "1: the PIA and the timefit agree within their certified errors (zeta 21 %, fd 7.7 %), or the timefit gave "
+     "no decay to check against",
+     "identified.pia.timefit_agreement.agree", ""},
     {"pia_at_filter_floor", "1", "1: the PIA's decay rate is its own filter's floor (the result is the filter's)",
      "identified.pia.at_filter_floor", ""},
     {"timefit_zeta", "1", "damping ratio of the time-domain fit, beside the PIA", "identified.timefit.zeta", ""},

@@ -171,3 +171,69 @@ TEST(Batch, StatisticsOfRepeatedDrops) {
   EXPECT_GT(b.zeta_normality->w, 0.0);
   EXPECT_LE(b.zeta_normality->w, 1.0);
 }
+
+// The PIA against the timefit. On every record of the certified set whose
+// PIA lies in its domain the two agree within the sum of their certified
+// errors (the rule's tolerances are exactly those sums, so this can fail only
+// if an estimator leaves its certified error or the rule is wrong), and the
+// PIA stays certified.
+TEST(EstimatorAgreement, TheCertifiedSetAgrees) {
+  unsigned seed = 100;
+  double worst_z = 0, worst_f = 0;
+  int n = 0;
+  for (double z : kZetas) {
+    for (double fn : kFns) {
+      ++seed;
+      if (!in_pia_domain(fn, z)) continue;
+      ++n;
+      const auto r = run(fn, z, seed);
+      EXPECT_TRUE(r.agreement.checked) << "fn " << fn << " zeta " << z;
+      EXPECT_TRUE(r.agreement.agree) << "fn " << fn << " zeta " << z << ": " << r.agreement.note;
+      EXPECT_TRUE(r.pia_certified) << "fn " << fn << " zeta " << z << ": " << r.pia_note;
+      worst_z = std::max(worst_z, r.agreement.zeta_relative_difference);
+      worst_f = std::max(worst_f, r.agreement.fd_relative_difference);
+    }
+  }
+  std::printf("PIA against timefit over %d certified records: zeta %.1f %% (tolerance %.1f %%), fd %.2f %% (%.1f %%)\n",
+              n, 100 * worst_z, 100 * ident::kAgreeZetaRelative, 100 * worst_f, 100 * ident::kAgreeFdRelative);
+}
+
+// A ringing that grows (zeta -0.02) is no decay: the PIA reads a decay inside
+// its range from it (zeta about 0.11), the timefit ends at its lower bound.
+// Before the cross-check the PIA was certified here (docs/identification.md,
+// "Biases"); now it is not, and the note says why.
+TEST(EstimatorAgreement, AGrowingRingingIsNotCertified) {
+  const auto r = run(4.0, -0.02, 13);
+  EXPECT_TRUE(ident::pia_trust(r.pia.params, signal::kDefaultCutoffHz, r.pia_filter_floor_alpha_per_s).certified)
+      << "the PIA's range alone: zeta " << r.pia.params.zeta;
+  EXPECT_FALSE(r.agreement.agree) << "PIA zeta " << r.pia.params.zeta << ", timefit " << r.timefit.params.zeta;
+  EXPECT_FALSE(r.pia_certified);
+  EXPECT_NE(r.pia_note.find("differ by more than their certified errors"), std::string::npos) << r.pia_note;
+}
+
+// The rule at its bounds, and where it cannot be checked.
+TEST(EstimatorAgreement, TheRuleAtItsBounds) {
+  ident::TimefitResult tf;
+  tf.converged = true;
+  tf.params.zeta = 0.1;
+  tf.params.fd_hz = 4.0;
+  ident::LsdofParams pia = tf.params;
+  pia.zeta = 0.1 * (1 + 0.99 * ident::kAgreeZetaRelative);
+  pia.fd_hz = 4.0 * (1 - 0.99 * ident::kAgreeFdRelative);
+  EXPECT_TRUE(ident::estimators_agree(pia, tf).agree);
+  pia.zeta = 0.1 * (1 + 1.01 * ident::kAgreeZetaRelative);
+  EXPECT_FALSE(ident::estimators_agree(pia, tf).agree);
+  pia.zeta = 0.1;
+  pia.fd_hz = 4.0 * (1 + 1.01 * ident::kAgreeFdRelative);
+  const auto a = ident::estimators_agree(pia, tf);
+  EXPECT_TRUE(a.checked);
+  EXPECT_FALSE(a.agree);
+  EXPECT_NEAR(a.fd_relative_difference, 1.01 * ident::kAgreeFdRelative, 1e-12);
+  // A timefit that did not converge, or converged to no decay, checks nothing.
+  tf.converged = false;
+  EXPECT_FALSE(ident::estimators_agree(pia, tf).checked);
+  EXPECT_TRUE(ident::estimators_agree(pia, tf).agree);
+  tf.converged = true;
+  tf.params.zeta = 0.0;
+  EXPECT_FALSE(ident::estimators_agree(pia, tf).checked);
+}

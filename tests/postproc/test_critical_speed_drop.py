@@ -76,3 +76,25 @@ def test_groups_are_by_fill_and_gravity():
     out = critical_speed.drop_estimates(rows(FRS, zetas, g=9.81) + rows(FRS, zetas, g=1.62) + rows(FRS[:3], zetas[:3], fill=50.0))
     assert [(e["fill_pct"], e["gravity_mps2"]) for e in out] == [(50.0, 9.81), (90.0, 1.62), (90.0, 9.81)]
     assert [e["points"] for e in out] == [3, 10, 10]
+
+
+def test_an_ensembles_drops_are_points_with_their_own_flags():
+    # Ensembles of 3 drops at each speed: the row's zeta is their mean, which
+    # the estimator must not use; each drop is a point with its own flag.
+    # The drops scatter +-0.01 about the step; one drop per ensemble at Fr
+    # 0.1 and 1.5 is uncertified and given an absurd zeta (and the rows' mean
+    # an absurd value too), so the estimate equals that of the certified
+    # drops alone.
+    ens = []
+    for i, fr in enumerate(FRS):
+        z = step(fr, 0.05, 0.30, 0.6, 0.08)
+        drops = [(z - 0.01, True), (z + 0.01, True), (0.9, False) if fr in (0.1, 1.5) else (z, True)]
+        row = rows([fr], [5.0])[0]
+        row.update({"drops": "3", "pia_certified": "", "_drops": drops})
+        ens.append(row)
+    (e,) = critical_speed.drop_estimates(ens)
+    assert e["points"] == 28 and e["uncertified_left_out"] == 2, e
+    assert e["uncertified_froude"] == [0.1, 1.5]
+    assert e["status"] == "estimated", e
+    assert abs(e["froude_critical"] - 0.6) < e["froude_critical_uncertainty"], e
+    assert abs(e["zeta_below"] - 0.30) < 0.02 and abs(e["zeta_above"] - 0.05) < 0.02, e
