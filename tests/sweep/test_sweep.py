@@ -265,6 +265,10 @@ def test_a_drop_sweep_has_the_identified_model(tmp_path):
         assert float(x["zeta"]) == ident["zeta"] and float(x["k_N_per_m"]) == ident["k_N_per_m"]
         assert float(x["timefit_zeta"]) == ident["timefit"]["zeta"]
         assert x["pia_certified"] in ("0", "1")
+        # The PIA-timefit cross-check: its own column, and no certification without it.
+        agree = ident["pia"]["timefit_agreement"]["agree"]
+        assert x["pia_agrees_with_timefit"] == str(int(agree))
+        assert x["pia_certified"] == "0" or agree
     assert [x["wheel_test.rpm"] for x in r] == ["131", "0"]
     # zeta against rpm beside the measured table (postproc/plot_zeta_rpm.py).
     p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "postproc", "plot_zeta_rpm.py"), str(out)],
