@@ -24,22 +24,29 @@ its grid gets no estimate, only "below the grid" or "above the grid":
 never an extrapolated number. Rows whose charge was still drifting
 (charge_steady 0) are flagged.
 
-The drop estimator (drop tests with an identified zeta, if the sweep has
-them): a smooth step zeta(Fr) = z_hi + (z_lo - z_hi) / (1 + exp(-(Fr - Fr_c) / w))
-fitted by least squares (scipy's curve_fit); Fr_c and its uncertainty (the
-fit's standard error combined with half the interval between the two drops
-that bracket Fr_c, which the data cannot resolve),
-where there are at least 5 drops whose zeta the PIA certifies
-(pia_certified 1; the others are left out and counted; each drop of an
-ensemble is a point, with its own flag, from its ensemble.json), Fr_c lies inside
-them, the fit determines it, and zeta falls through the step (z_lo < z_hi:
-the thesis's reading); otherwise the entry says which of these failed, and
-gives no estimate.
+The drop estimators (drop tests with an identified zeta, if the sweep has
+them), per fill and gravity, on one point per drop (each drop of an ensemble
+with its own flags, from its ensemble.json): the timefit's zeta of every drop
+whose timefit converged inside its certified set (zeta 0.02-0.9, fn 3-25 Hz;
+the others are left out and counted). Not the PIA's: it is certified only up
+to zeta 0.3, so it cannot see the heavy side of the thesis's fall (0.8-0.9
+down to 0.03); how many drops the PIA certifies is given beside.
+  - The thesis's reading: the speed at which the mean zeta per speed falls
+    through 0.3 (the level of pfwheel compare's transition), linear between
+    the two speeds that bracket the fall, +- half that bracket; only where the
+    mean crosses 0.3 once, and falling.
+  - A smooth step zeta(Fr) = z_hi + (z_lo - z_hi) / (1 + exp(-(Fr - Fr_c) / w))
+    fitted by least squares (scipy's curve_fit); Fr_c and its uncertainty (the
+    fit's standard error combined with half the interval between the two drops
+    that bracket Fr_c, which the data cannot resolve), where there are at
+    least 5 drops, Fr_c lies inside them, the fit determines it, and zeta
+    falls through the step (z_lo < z_hi: the thesis's transition); otherwise
+    the entry says which of these failed, and gives no estimate.
 The charge estimator is the one reported as the critical speed: it looks at
-the charge itself, needs no drop and no identification (whose PIA is outside
-its certified range in the heavy-damping regime), and its uncertainty is
-the grid's, stated. The drop estimator is the thesis's reading (zeta falls
-at the transition) and is printed beside it as a cross-check.
+the charge itself, needs no drop and no identification, and its uncertainty
+is the grid's, stated. The drop estimators read the transition as the thesis
+did (zeta falls) and are printed beside it as a cross-check: the damping
+can fall for other reasons than the charge's co-rotation (issue 12).
 
 Davis: N_D = (30 / pi) sqrt(g / R), R the carcass's outer radius
 (reference_radius_m, 0.3048 m). Watanabe (1999):
@@ -102,6 +109,15 @@ def gravity_of(row):
     return float("nan")
 
 
+def drop_point(identified):
+    """One drop from its summary's "identified": (PIA zeta, PIA certified,
+    timefit zeta, timefit fn in Hz), the timefit's nan where it did not converge."""
+    tf = identified.get("timefit") or {}
+    ok = bool(tf.get("converged")) and all(isinstance(tf.get(k), (int, float)) for k in ("zeta", "fn_hz"))
+    return (float(identified["zeta"]), bool(identified["pia"]["certified"]),
+            float(tf["zeta"]) if ok else float("nan"), float(tf["fn_hz"]) if ok else float("nan"))
+
+
 def read_rows(sweep_out, max_pack=None):
     path = os.path.join(sweep_out, "sweep.csv")
     if not os.path.isfile(path):
@@ -130,14 +146,18 @@ def read_rows(sweep_out, max_pack=None):
                 r["_g"] = round(w * w * rr / fr, 6)
             if not math.isfinite(r["_fill"]) and max_pack and isinstance(s.get("particles"), int):
                 r["_fill"] = round(100.0 * s["particles"] / max_pack, 3)
-        # An ensemble (wheel_test.ensemble_drops): its row holds the drops'
-        # mean, which has no certification of its own; the drop estimator
-        # takes each drop with its own flags from ensemble.json.
-        if r.get("status") == "completed" and math.isfinite(number(r, "drops")):
-            with open(os.path.join(sweep_out, "points", r["task"], "ensemble.json")) as f:
-                e = json.load(f)
-            r["_drops"] = [(float(d["identified"]["zeta"]), bool(d["identified"]["pia"]["certified"]))
-                           for d in e.get("drops", []) if isinstance(d.get("identified"), dict)]
+        # The drop estimators take each drop with its own flags: a drop run's
+        # from its summary.json, an ensemble's (wheel_test.ensemble_drops; its
+        # row holds the drops' mean, which has no flags) from ensemble.json.
+        if r.get("status") == "completed" and math.isfinite(number(r, "zeta")):
+            folder = os.path.join(sweep_out, "points", r["task"])
+            if math.isfinite(number(r, "drops")):
+                with open(os.path.join(folder, "ensemble.json")) as f:
+                    r["_drops"] = [drop_point(d["identified"]) for d in json.load(f).get("drops", [])
+                                   if isinstance(d.get("identified"), dict)]
+            else:
+                with open(os.path.join(folder, "summary.json")) as f:
+                    r["_drops"] = [drop_point(json.load(f)["identified"])]
         r["_R"] = number(r, "charge_reference_radius_m")
         if not math.isfinite(r["_R"]):
             r["_R"] = R_DEFAULT_M
@@ -220,41 +240,59 @@ def charge_estimates(rows, args):
 
 def smooth_step(fr, z_lo, z_hi, fr_c, width):
     import numpy as np
-    return z_hi + (z_lo - z_hi) / (1.0 + np.exp(-(fr - fr_c) / width))
+    with np.errstate(over="ignore"):  # far from the step exp overflows to inf and the term to 0, as it should
+        return z_hi + (z_lo - z_hi) / (1.0 + np.exp(-(fr - fr_c) / width))
+
+
+# The timefit's certified set (docs/identification.md): zeta within 5 % and fn
+# within 2 % over zeta 0.02-0.9 and fn 3-25 Hz. The PIA's ends at zeta 0.3, so
+# it cannot see the heavy side of the thesis's fall (0.8-0.9 to 0.03).
+TIMEFIT_ZETA_RANGE = (0.02, 0.9)
+TIMEFIT_FN_RANGE_HZ = (3.0, 25.0)
+
+
+def timefit_certified(tf_zeta, tf_fn_hz):
+    return (TIMEFIT_ZETA_RANGE[0] <= tf_zeta <= TIMEFIT_ZETA_RANGE[1]
+            and TIMEFIT_FN_RANGE_HZ[0] <= tf_fn_hz <= TIMEFIT_FN_RANGE_HZ[1])
 
 
 def drop_estimates(rows):
-    """The smooth step of zeta in Fr per (fill, gravity), where the sweep has drop tests."""
+    """The drop tests' transition per (fill, gravity): the smooth step of the
+    timefit's zeta in Fr, and the thesis's reading (thesis_reading)."""
     import numpy as np
     import warnings
     from scipy.optimize import OptimizeWarning, curve_fit
-    groups, uncertified = {}, {}
+    groups, uncertified, pia_certified, rpm_of = {}, {}, {}, {}
     for r in rows:
         if r.get("status") == "completed" and math.isfinite(number(r, "zeta")) and not math.isfinite(
                 number(r, "charge_fraction_corotating")):
             key = (r["_fill"], r["_g"])
             groups.setdefault(key, [])
-            # One point per drop: a plain drop's row, or each drop of an ensemble.
-            drops = r["_drops"] if "_drops" in r else [(number(r, "zeta"), number(r, "pia_certified") != 0.0)]
-            for zeta, certified in drops:
-                # A zeta the PIA does not certify (outside 0 < zeta <= 0.3, at
-                # its filter's floor, or where the timefit reads another
-                # model) is not a result: left out.
-                if not certified:
-                    uncertified.setdefault(key, []).append(r["_fr"])
+            rpm_of[(key, r["_fr"])] = r["_rpm"]
+            # One point per drop: a plain drop's, or each drop of an ensemble.
+            drops = r["_drops"] if "_drops" in r else [
+                (number(r, "zeta"), number(r, "pia_certified") != 0.0, number(r, "timefit_zeta"),
+                 number(r, "timefit_fn_hz"))]
+            for _, pia_ok, tf_zeta, tf_fn in drops:
+                pia_certified[key] = pia_certified.get(key, 0) + int(pia_ok)
+                # A timefit that did not converge, or lies outside its
+                # certified set, is not a result: left out, and counted.
+                if timefit_certified(tf_zeta, tf_fn):
+                    groups[key].append((r["_fr"], tf_zeta))
                 else:
-                    groups[key].append((r["_fr"], zeta))
+                    uncertified.setdefault(key, []).append(r["_fr"])
     out = []
     for (fill, g), pts in sorted(groups.items()):
         pts.sort()
         fr = np.array([p[0] for p in pts])
         z = np.array([p[1] for p in pts])
         left_out = sorted(uncertified.get((fill, g), []))
-        entry = {"fill_pct": fill, "gravity_mps2": g, "points": len(pts), "uncertified_left_out": len(left_out),
-                 "uncertified_froude": left_out}
+        entry = {"fill_pct": fill, "gravity_mps2": g, "estimator": "timefit zeta",
+                 "points": len(pts), "uncertified_left_out": len(left_out), "uncertified_froude": left_out,
+                 "pia_certified_drops": pia_certified.get((fill, g), 0)}
         if len(pts) < 5:  # four parameters: a fit needs at least one spare point
             entry["status"] = "no estimate: fewer than 5 drop tests" + (
-                f" inside the PIA's certified range ({len(left_out)} outside it left out)" if left_out else "")
+                f" inside the timefit's certified range ({len(left_out)} outside it left out)" if left_out else "")
         else:
             try:
                 with warnings.catch_warnings():  # an undetermined Fr_c is reported below, not warned about
@@ -281,7 +319,43 @@ def drop_estimates(rows):
                                          "no estimate: the fit leaves Fr_c undetermined")})
             except RuntimeError as e:
                 entry["status"] = f"no estimate: the fit failed ({e})"
+        by_fr = {}
+        for f_, z_ in pts:
+            by_fr.setdefault(f_, []).append(z_)
+        entry["thesis_reading"] = thesis_reading({f_: (rpm_of[((fill, g), f_)], v) for f_, v in by_fr.items()})
         out.append(entry)
+    return out
+
+
+THESIS_LEVEL = 0.3  # the zeta that compare's transition uses too (docs/compare.md, item 5)
+
+
+def thesis_reading(by_fr):
+    """The transition as the thesis read it: the speed at which the mean zeta
+    per speed falls through 0.3, linear between the two speeds that bracket
+    the fall, with half that bracket as its uncertainty; only where the mean
+    crosses 0.3 once. by_fr maps Fr to (rpm, [zeta of each certified drop])."""
+    pts = sorted((fr, sum(v) / len(v), rpm, len(v)) for fr, (rpm, v) in by_fr.items())
+    out = {"level": THESIS_LEVEL, "speeds": len(pts), "froude": [p[0] for p in pts],
+           "mean_zeta": [p[1] for p in pts], "drops": [p[3] for p in pts]}
+    # The reading needs one fall and nothing else: a mean that crosses the
+    # level several times (scatter, or no single regime change) gives none.
+    crossings = [(a, b) for a, b in zip(pts, pts[1:]) if (a[1] >= THESIS_LEVEL) != (b[1] >= THESIS_LEVEL)]
+    if len(pts) < 2:
+        out["status"] = "no estimate: fewer than two speeds with a certified drop"
+    elif not crossings:
+        out["status"] = f"no estimate: the mean zeta does not fall through {THESIS_LEVEL:g} between the speeds"
+    elif len(crossings) > 1:
+        out["status"] = (f"no estimate: the mean zeta crosses {THESIS_LEVEL:g} {len(crossings)} times between the "
+                         "speeds, not once: no single fall")
+    elif crossings[0][0][1] < THESIS_LEVEL:
+        out["status"] = f"no estimate: the mean zeta rises through {THESIS_LEVEL:g}, not the thesis's fall"
+    else:
+        (a, b), = crossings
+        f = (a[1] - THESIS_LEVEL) / (a[1] - b[1])
+        out.update({"status": "estimated", "rpm": a[2] + f * (b[2] - a[2]),
+                    "rpm_uncertainty": 0.5 * (b[2] - a[2]), "froude_critical": a[0] + f * (b[0] - a[0]),
+                    "froude_critical_uncertainty": 0.5 * (b[0] - a[0])})
     return out
 
 
@@ -415,10 +489,15 @@ def main(argv=None):
                  f"Fr {e['repose_measured_at_froude']:.2g})" if "watanabe_measured_rpm" in e else "")
               + (f"; {e['unsteady_points']} unsteady point(s)" if e["unsteady_points"] else ""))
     for e in drop:
-        print(f"drop tests, fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g}: " +
+        t = e["thesis_reading"]
+        print(f"drop tests, fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g}, the thesis's reading (timefit zeta "
+              f"through {t['level']:g}): " + (f"{t['rpm']:.3g} ± {t['rpm_uncertainty']:.2g} rpm (Fr "
+                                              f"{t['froude_critical']:.3g} ± {t['froude_critical_uncertainty']:.2g})"
+                                              if t["status"] == "estimated" else t["status"]))
+        print(f"drop tests, fill {e['fill_pct']:g} %, g {e['gravity_mps2']:g}, the smooth step (timefit zeta): " +
               (f"Fr_c {e['froude_critical']:.3g} ± {e['froude_critical_uncertainty']:.2g}" if e["status"] == "estimated"
-               else e["status"]) + f" ({e['points']} certified drops" +
-              (f"; {e['uncertified_left_out']} outside the PIA's certified range left out, at Fr "
+               else e["status"]) + f" ({e['points']} drops in the timefit's certified range" +
+              (f"; {e['uncertified_left_out']} outside it left out, at Fr "
                + ", ".join(f"{x:.2g}" for x in e["uncertified_froude"]) if e["uncertified_left_out"] else "") + ")")
     if not args.no_plots and charge:
         plot(rows, charge, args, out_dir)
