@@ -118,6 +118,16 @@ def drop_point(identified):
             float(tf["zeta"]) if ok else float("nan"), float(tf["fn_hz"]) if ok else float("nan"))
 
 
+def run_summary(folder):
+    """A point's summary.json; an ensemble's (which has ensemble.json) is its first drop's."""
+    path = os.path.join(folder, "summary.json")
+    if not os.path.isfile(path) and os.path.isfile(os.path.join(folder, "ensemble.json")):
+        with open(os.path.join(folder, "ensemble.json")) as f:
+            path = os.path.join(folder, json.load(f)["drops"][0]["folder"], "summary.json")
+    with open(path) as f:
+        return json.load(f)
+
+
 def read_rows(sweep_out, max_pack=None):
     path = os.path.join(sweep_out, "sweep.csv")
     if not os.path.isfile(path):
@@ -130,8 +140,7 @@ def read_rows(sweep_out, max_pack=None):
         r["_rpm"] = number(r, "wheel_test.rpm")
         if r.get("status") == "completed" and not all(math.isfinite(r[k]) for k in ("_g", "_fill", "_rpm")):
             # A key the sweep did not vary has no column: the run's own summary has it.
-            with open(os.path.join(sweep_out, "points", r["task"], "summary.json")) as f:
-                s = json.load(f)
+            s = run_summary(os.path.join(sweep_out, "points", r["task"]))
             for k, key in (("_g", "gravity_mps2"), ("_fill", "fill_pct"), ("_rpm", "rpm")):
                 if not math.isfinite(r[k]) and isinstance(s.get(key), (int, float)):
                     r[k] = float(s[key])
@@ -156,8 +165,7 @@ def read_rows(sweep_out, max_pack=None):
                     r["_drops"] = [drop_point(d["identified"]) for d in json.load(f).get("drops", [])
                                    if isinstance(d.get("identified"), dict)]
             else:
-                with open(os.path.join(folder, "summary.json")) as f:
-                    r["_drops"] = [drop_point(json.load(f)["identified"])]
+                r["_drops"] = [drop_point(run_summary(folder)["identified"])]
         r["_R"] = number(r, "charge_reference_radius_m")
         if not math.isfinite(r["_R"]):
             r["_R"] = R_DEFAULT_M

@@ -144,3 +144,31 @@ def test_an_ensembles_drops_are_points_with_their_own_flags():
     assert abs(e["froude_critical"] - 0.6) < e["froude_critical_uncertainty"], e
     assert abs(e["zeta_below"] - 0.30) < 0.02 and abs(e["zeta_above"] - 0.05) < 0.02, e
     assert e["thesis_reading"]["drops"] == [3, 2, 3, 3, 3, 3, 3, 2, 3, 3], e["thesis_reading"]
+
+
+def test_a_sweep_folder_of_ensembles_is_read_drop_by_drop(tmp_path):
+    # The files of a sweep whose points are ensembles (sweep.csv's row holds
+    # the mean; ensemble.json each drop; the first drop's summary.json the
+    # gravity and fill the sweep did not vary), as pfwheel writes them.
+    import csv
+    import json
+    with open(tmp_path / "sweep.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["task", "wheel_test.rpm", "status", "zeta", "drops"])
+        for i, rpm in enumerate([0, 87]):
+            w.writerow([f"p000{i + 1}", rpm, "completed", "0.5", "2"])
+            folder = tmp_path / "points" / f"p000{i + 1}"
+            (folder / "drop_01").mkdir(parents=True)
+            ident = [{"zeta": 0.2, "pia": {"certified": True}, "timefit": {"zeta": z, "fn_hz": 5.0, "converged": c}}
+                     for z, c in ((0.8 - 0.7 * i, True), (0.9, False))]
+            (folder / "ensemble.json").write_text(json.dumps(
+                {"drops": [{"folder": "drop_01", "identified": ident[0]}, {"folder": "drop_02", "identified": ident[1]}]}))
+            (folder / "drop_01" / "summary.json").write_text(json.dumps(
+                {"gravity_mps2": 9.81, "fill_pct": 90.0, "rpm": rpm, "identified": ident[0]}))
+    r = critical_speed.read_rows(str(tmp_path))
+    assert [(x["_fill"], x["_g"], x["_rpm"]) for x in r] == [(90.0, 9.81, 0.0), (90.0, 9.81, 87.0)]
+    assert [x["_drops"][0][2] for x in r] == [0.8, 0.8 - 0.7] and all(math.isnan(x["_drops"][1][2]) for x in r)
+    (e,) = critical_speed.drop_estimates(r)
+    assert e["points"] == 2 and e["uncertified_left_out"] == 2 and e["pia_certified_drops"] == 4, e
+    t = e["thesis_reading"]
+    assert t["status"] == "estimated" and abs(t["rpm"] - 87.0 * 0.5 / 0.7) < 1e-9, t
