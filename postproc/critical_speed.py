@@ -118,6 +118,13 @@ def drop_point(identified):
             float(tf["zeta"]) if ok else float("nan"), float(tf["fn_hz"]) if ok else float("nan"))
 
 
+def ensemble_identified(folder):
+    """Each drop's "identified" (summary.json's) of an ensemble point, from its
+    ensemble.json, in drop order; drops that were not identified are skipped."""
+    with open(os.path.join(folder, "ensemble.json")) as f:
+        return [d["identified"] for d in json.load(f).get("drops", []) if isinstance(d.get("identified"), dict)]
+
+
 def run_summary(folder):
     """A point's summary.json; an ensemble's (which has ensemble.json) is its first drop's."""
     path = os.path.join(folder, "summary.json")
@@ -161,9 +168,7 @@ def read_rows(sweep_out, max_pack=None):
         if r.get("status") == "completed" and math.isfinite(number(r, "zeta")):
             folder = os.path.join(sweep_out, "points", r["task"])
             if math.isfinite(number(r, "drops")):
-                with open(os.path.join(folder, "ensemble.json")) as f:
-                    r["_drops"] = [drop_point(d["identified"]) for d in json.load(f).get("drops", [])
-                                   if isinstance(d.get("identified"), dict)]
+                r["_drops"] = [drop_point(i) for i in ensemble_identified(folder)]
             else:
                 r["_drops"] = [drop_point(run_summary(folder)["identified"])]
         r["_R"] = number(r, "charge_reference_radius_m")

@@ -7,10 +7,12 @@ and the measured parameters (default configs/measured/rdt_parameters.csv, the
 thesis's Table 4-1), and writes one PNG (default SWEEP_OUT/zeta_vs_rpm.png):
 
   - simulated: the identified zeta of every completed drop, the mean per
-    (fill, rpm) with its standard deviation over the sweep's repeats (or an
-    ensemble's drops), filled markers where the PIA is inside its certified
-    range and open markers where it is not (zeta > 0.3 or at its filter's
-    floor: docs/identification.md), the timefit's zeta as small crosses;
+    (fill, rpm) with its standard deviation over the sweep's repeats and an
+    ensemble's drops (each drop of an ensemble drawn with its own flags, from
+    its ensemble.json), filled markers where the PIA is certified and open
+    markers where it is not (zeta outside 0-0.3, at its filter's floor, or
+    not agreeing with the timefit: docs/identification.md), the timefit's
+    zeta as small crosses;
   - measured: the table's zeta per fill, joined by dashed lines.
 
 A second panel shows fd the same way (the thesis's 3-4 Hz at every speed).
@@ -31,6 +33,8 @@ import math
 import os
 import sys
 
+from critical_speed import ensemble_identified, run_summary  # postproc/, beside this script
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 MEASURED = os.path.join(os.path.dirname(HERE), "configs", "measured", "rdt_parameters.csv")
 
@@ -46,7 +50,6 @@ def read_simulated(sweep_out, where=()):
     path = os.path.join(sweep_out, "sweep.csv")
     if not os.path.isfile(path):
         sys.exit(f"plot_zeta_rpm.py: {path}: no such file (give the --out folder of a pfwheel sweep)")
-    import json
     out = []
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
@@ -62,17 +65,20 @@ def read_simulated(sweep_out, where=()):
                 continue
             fill, rpm = number(r, "fill.fill_pct"), number(r, "wheel_test.rpm")
             if not (math.isfinite(fill) and math.isfinite(rpm)):  # not swept: the run's own summary has it
-                with open(os.path.join(sweep_out, "points", r["task"], "summary.json")) as s:
-                    summary = json.load(s)
+                summary = run_summary(os.path.join(sweep_out, "points", r["task"]))
                 fill = fill if math.isfinite(fill) else float(summary["fill_pct"])
                 rpm = rpm if math.isfinite(rpm) else float(summary["rpm"])
-            # An ensemble's row is the mean of its drops, with no certification of its own.
-            drops = number(r, "drops")
-            ensemble = math.isfinite(drops) and drops > 1
+            # An ensemble's row is the mean of its drops, with no flags of its
+            # own: each of its drops is drawn instead, with its own.
+            if math.isfinite(number(r, "drops")):
+                for i in ensemble_identified(os.path.join(sweep_out, "points", r["task"])):
+                    out.append({"fill": fill, "rpm": rpm, "zeta": i["zeta"], "fd": i["fd_hz"],
+                                "certified": bool(i["pia"]["certified"]), "timefit_zeta": i["timefit"]["zeta"],
+                                "task": r["task"]})
+                continue
             out.append({"fill": fill, "rpm": rpm, "zeta": number(r, "zeta"), "fd": number(r, "fd_hz"),
-                        "ensemble": ensemble,
-                        "certified": None if ensemble else number(r, "pia_certified") == 1.0,
-                        "timefit_zeta": number(r, "timefit_zeta")})
+                        "certified": number(r, "pia_certified") == 1.0,
+                        "timefit_zeta": number(r, "timefit_zeta"), "task": r["task"]})
     return out
 
 
@@ -136,10 +142,7 @@ def main(argv=None):
             ax.errorbar(rpms, mean, yerr=sd, color=c, lw=1.5, capsize=3, label=f"{fill:g} % simulated (mean ± sd)")
             for r in rpms:
                 for s in groups[r]:
-                    if s["ensemble"]:
-                        ax.plot(r, s[key], "D", color=c, ms=5, mfc="lightgrey", alpha=0.8)
-                    else:
-                        ax.plot(r, s[key], "o", color=c, ms=5, mfc=c if s["certified"] else "white", alpha=0.8)
+                    ax.plot(r, s[key], "o", color=c, ms=5, mfc=c if s["certified"] else "white", alpha=0.8)
                     if key == "zeta" and math.isfinite(s["timefit_zeta"]):
                         ax.plot(r, s["timefit_zeta"], "x", color=c, ms=5)
         ax.set_xlabel("wheel speed (rpm)")
@@ -151,20 +154,17 @@ def main(argv=None):
                  color="grey", va="bottom")
     handles, labels = axes[0].get_legend_handles_labels()
     from matplotlib.lines import Line2D
-    if any(not s["ensemble"] for s in sim):
-        handles += [Line2D([], [], marker="o", ls="", color="k", label="one drop, PIA certified"),
-                    Line2D([], [], marker="o", ls="", color="k", mfc="white", label="one drop, PIA not certified")]
+    handles += [Line2D([], [], marker="o", ls="", color="k", label="one drop, PIA certified"),
+                Line2D([], [], marker="o", ls="", color="k", mfc="white", label="one drop, PIA not certified")]
     if any(math.isfinite(s["timefit_zeta"]) for s in sim):
         handles.append(Line2D([], [], marker="x", ls="", color="k", label="one drop, timefit ζ"))
-    if any(s["ensemble"] for s in sim):
-        handles.append(Line2D([], [], marker="D", ls="", color="k", mfc="lightgrey",
-                              label="one run: the mean of its ensemble's drops (PIA)"))
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
     fig.suptitle(args.title or "Damping and frequency against speed: simulated drops beside the thesis's table")
     fig.tight_layout(rect=(0, 0.1, 1, 0.95))
     out = args.out or os.path.join(args.sweep_out, "zeta_vs_rpm.png")
     fig.savefig(out, dpi=120)
-    print(f"wrote {out}: {len(sim)} simulated runs, {len(meas)} measured conditions")
+    print(f"wrote {out}: {len({s['task'] for s in sim})} simulated runs ({len(sim)} drops), "
+          f"{len(meas)} measured conditions")
     return 0
 
 
