@@ -126,7 +126,7 @@ EnsembleResult DropEnsemble::execute() {
   const double t0 = wall_clock_s();
   std::filesystem::create_directories(out_);
   bool interrupted = false;
-  const SpunUp spun = spun_up_state(cfg_, out_ / kSpunUpFileName, request_.quiet, interrupted);
+  SpunUp spun = spun_up_state(cfg_, out_ / kSpunUpFileName, request_.quiet, interrupted);
   if (interrupted) {
     res.exit_code = kExitInterrupted;
     res.summary = {{"status", "interrupted"}, {"stage", "spin-up"}};
@@ -138,11 +138,18 @@ EnsembleResult DropEnsemble::execute() {
   const char* names[] = {"zeta", "fd_hz", "fn_hz", "k_N_per_m", "c_Ns_per_m"};
   std::map<std::string, std::vector<double>> values;
   std::string status = "completed";
+  // The trunk: the spun-up state held on to the last release computed
+  // (RollingDrop::hold_to), so that each drop goes on from the one before's
+  // release and the holds between phases are simulated once: (n - 1) / n of
+  // a window in all, not (n - 1) / 2 windows. Empty: not yet past the
+  // spun-up state.
+  std::string trunk;
+  double trunk_delay_s = 0.0;
+  double trunk_wall_s = 0.0;
   for (int k = 0; k < n; ++k) {
     const std::string name = drop_folder(k + 1);
     const std::filesystem::path dir = out_ / name;
     EnsembleStart start;
-    start.spun_up_state = spun.state;
     start.source = (out_ / kSpunUpFileName).string();
     start.release_delay_s = window_s * k / n;
     start.release_phase_deg = cfg_.drop.rpm != 0.0 ? 360.0 * k / n * (cfg_.drop.rpm > 0 ? 1.0 : -1.0) : 0.0;
@@ -163,6 +170,33 @@ EnsembleResult DropEnsemble::execute() {
         r.config_file.clear();
         r.overrides.clear();
         r.out_dir.clear();
+      } else if (start.release_delay_s > 0.0) {
+        if (start.release_delay_s > trunk_delay_s || trunk.empty()) {
+          const double held_from = wall_clock_s();
+          install_stop_handlers();
+          if (!request_.quiet)
+            std::printf("  %s: holding on to %.4g s after the spun-up state (from %.4g s)\n", name.c_str(),
+                        start.release_delay_s, trunk_delay_s);
+          wheel::RollingDrop held(cfg_);
+          state::Reader from(trunk.empty() ? spun.state : trunk, start.source);
+          held.load_state(from);
+          if (!held.hold_to(spun.time_s + start.release_delay_s, [] { return g_stop_requested.load(); })) {
+            status = "interrupted";
+            res.exit_code = kExitInterrupted;
+            break;
+          }
+          state::Writer w;
+          held.save_state(w);
+          trunk = w.take();
+          trunk_delay_s = start.release_delay_s;
+          trunk_wall_s += wall_clock_s() - held_from;
+          spun.state.clear();  // the trunk goes on from here on
+          spun.state.shrink_to_fit();
+        }
+        start.spun_up_state = trunk;
+        start.held_to_release = true;
+      } else {
+        start.spun_up_state = spun.state;
       }
       if (!request_.quiet)
         std::printf("  %s: released %.4g s after the spun-up state (%.4g deg)\n", name.c_str(), start.release_delay_s,
@@ -207,6 +241,7 @@ EnsembleResult DropEnsemble::execute() {
                               {"steady", spun.steady},
                               {"reused", spun.reused},
                               {"wall_seconds", spun.wall_s}}},
+                 {"trunk", {{"held_s", trunk_delay_s}, {"wall_seconds", trunk_wall_s}}},
                  {"drops", drops},
                  {"identified", stats},
                  {"wall_seconds", wall_clock_s() - t0}};

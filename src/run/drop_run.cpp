@@ -354,7 +354,7 @@ DropRun::DropRun(RunRequest request, const std::optional<EnsembleStart>& start) 
       } catch (const state::MismatchError& e) {
         throw InputError(start->source, "", "", std::string("does not fit this config: ") + e.what());
       }
-      drop_->release_after(start->release_delay_s);
+      drop_->release_after(start->held_to_release ? 0.0 : start->release_delay_s);
     }
     member_ = start;
     member_->spun_up_state.clear();  // loaded: only its facts stay, for the summary

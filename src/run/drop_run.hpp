@@ -41,6 +41,9 @@ struct EnsembleStart {
   std::string source;           // the file it came from, for messages and the summary
   double release_delay_s = 0;   // after the spun-up state
   double release_phase_deg = 0; // the wheel's turn in that time
+  // The state is the spun-up one already held to this drop's release (the
+  // ensemble's trunk, RollingDrop::hold_to): released at once.
+  bool held_to_release = false;
 };
 
 class DropRun {

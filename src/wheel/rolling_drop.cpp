@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/units.hpp"
@@ -277,6 +278,20 @@ void RollingDrop::release_after(double delay_s) {
   hold_until_ready_ = false;
   if (delay_s <= 0.0) release();
   else release_at_s_ = time_s() + delay_s;
+}
+
+bool RollingDrop::hold_to(double t_s, const std::function<bool()>& stop) {
+  if (phase_ != DropPhase::hold) throw std::logic_error("RollingDrop::hold_to: already released");
+  // As release_after's hold: update_phase takes its ensemble branch (no
+  // steady-test windows), here with a release time it never reaches; the
+  // loop stops on the step whose end that branch would have released at.
+  hold_until_ready_ = false;
+  release_at_s_ = std::numeric_limits<double>::infinity();
+  while (time_s() < t_s - 1e-12) {
+    if (stop && stop()) return false;
+    step();
+  }
+  return true;
 }
 
 void RollingDrop::check_escapes() {

@@ -19,6 +19,7 @@
 // every steps_per_sample steps.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -129,6 +130,14 @@ public:
   void hold_until_ready() { hold_until_ready_ = true; }
   bool ready_to_release() const { return ready_; }
   void release_after(double delay_s);
+  // The trunk of an ensemble: holds on, spinning, until time_s() reaches t_s
+  // (the step on which release_after(t_s - time_s()) would have released),
+  // and stays held. release_after(0) on this state (or a copy restored from
+  // it) then gives the drop that release_after(t_s - time_s()) gives, bit for
+  // bit, so each drop of an ensemble goes on from the last one's release
+  // instead of holding again from the spun-up state. Returns false, held
+  // short of t_s, if stop() (checked every step) asks it to stop.
+  bool hold_to(double t_s, const std::function<bool()>& stop = {});
   // Seconds of one steady-test window: a revolution, or 0.5 s at rest.
   double window_s() const { return window_s_; }
   double impact_time_s() const { return impact_s_; }

@@ -93,6 +93,55 @@ TEST(SavedState, ADropGoesOnBitForBitFromAStateSavedInTheHoldAndAfterImpact) { s
 // The compliant links' solve carries the nodes' positions at the step's start.
 TEST(SavedState, TheSameWithTheRingGeometryLinks) { saved_and_resumed("ring_geometry"); }
 
+// The trunk of an ensemble (RollingDrop::hold_to): a drop released from the
+// spun-up state held on to its release time is the drop that release_after
+// gives from the spun-up state, bit for bit, whether the trunk is held in one
+// piece or in two with a save and restore between (as the ensemble does, one
+// piece per drop).
+TEST(SavedState, AnEnsemblesTrunkGivesTheDropOfTheDelayedRelease) {
+  const WheelRunConfig cfg = short_drop("ring_geometry");
+  RollingDrop spin(cfg);
+  spin.hold_until_ready();
+  while (!spin.ready_to_release()) spin.step();
+  state::Writer w0;
+  spin.save_state(w0);
+  const std::string spun = w0.bytes();
+  const double t0 = spin.time_s(), delay_s = 0.0123;  // not a whole number of steps: the rounding as release_after's
+
+  RollingDrop direct(cfg);
+  state::Reader r0(spun, "spun");
+  direct.load_state(r0);
+  direct.release_after(delay_s);
+  while (!direct.done()) direct.step();
+  ASSERT_GT(direct.release_time_s(), t0);
+
+  for (const int pieces : {1, 2}) {
+    std::string state = spun;
+    for (int i = 1; i <= pieces; ++i) {
+      RollingDrop held(cfg);
+      state::Reader r(state, "trunk");
+      held.load_state(r);
+      ASSERT_TRUE(held.hold_to(t0 + delay_s * i / pieces));
+      state::Writer w;
+      held.save_state(w);
+      state = w.bytes();
+    }
+    RollingDrop trunk(cfg);
+    state::Reader r(state, "trunk");
+    trunk.load_state(r);
+    trunk.release_after(0.0);
+    while (!trunk.done()) trunk.step();
+    EXPECT_EQ(trunk.release_time_s(), direct.release_time_s()) << pieces << " piece(s)";
+    expect_same(direct, trunk);
+  }
+  // A stop asked for holds short of the target and says so.
+  RollingDrop stopped(cfg);
+  state::Reader r1(spun, "spun");
+  stopped.load_state(r1);
+  EXPECT_FALSE(stopped.hold_to(t0 + delay_s, [] { return true; }));
+  EXPECT_EQ(stopped.time_s(), t0);
+}
+
 // A state saved from another wheel (here: another fill) is refused with a
 // message, not loaded into arrays of the wrong size.
 TEST(SavedState, AStateOfAnotherWheelIsRefused) {
