@@ -125,6 +125,9 @@ EnsembleResult DropEnsemble::execute() {
   EnsembleResult res;
   const double t0 = wall_clock_s();
   std::filesystem::create_directories(out_);
+  // The spin-up and the trunk at the drops' thread count (--threads, or a
+  // sweep's threads_per_point), not at OpenMP's default of every core.
+  set_threads(request_.threads);
   bool interrupted = false;
   SpunUp spun = spun_up_state(cfg_, out_ / kSpunUpFileName, request_.quiet, interrupted);
   if (interrupted) {
