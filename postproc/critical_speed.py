@@ -377,7 +377,10 @@ def plot(rows, charge, args, out_dir):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     gravities = sorted({e["gravity_mps2"] for e in charge})
-    colours = dict(zip(gravities, ["tab:grey", "tab:red", "tab:blue", "tab:green", "tab:purple"]))
+    # The same colour for a gravity in every figure, whichever gravities a sweep has.
+    known = {1.62: "tab:grey", 3.71: "tab:red", 9.81: "tab:blue"}
+    others = iter(["tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink"])
+    colours = {g: known.get(round(g, 2)) or next(others, "k") for g in gravities}
     names = {1.62: "Moon", 3.71: "Mars", 9.81: "Earth"}
 
     fig, (ax_n, ax_fr) = plt.subplots(1, 2, figsize=(13, 5.5))
