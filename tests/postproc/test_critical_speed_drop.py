@@ -159,7 +159,8 @@ def test_a_sweep_folder_of_ensembles_is_read_drop_by_drop(tmp_path):
             w.writerow([f"p000{i + 1}", rpm, "completed", "0.5", "2"])
             folder = tmp_path / "points" / f"p000{i + 1}"
             (folder / "drop_01").mkdir(parents=True)
-            ident = [{"zeta": 0.2, "pia": {"certified": True}, "timefit": {"zeta": z, "fn_hz": 5.0, "converged": c}}
+            ident = [{"zeta": 0.2, "fd_hz": 4.0, "pia": {"certified": True},
+                      "timefit": {"zeta": z, "fn_hz": 5.0, "converged": c}}
                      for z, c in ((0.8 - 0.7 * i, True), (0.9, False))]
             (folder / "ensemble.json").write_text(json.dumps(
                 {"drops": [{"folder": "drop_01", "identified": ident[0]}, {"folder": "drop_02", "identified": ident[1]}]}))
@@ -172,3 +173,9 @@ def test_a_sweep_folder_of_ensembles_is_read_drop_by_drop(tmp_path):
     assert e["points"] == 2 and e["uncertified_left_out"] == 2 and e["pia_certified_drops"] == 4, e
     t = e["thesis_reading"]
     assert t["status"] == "estimated" and abs(t["rpm"] - 87.0 * 0.5 / 0.7) < 1e-9, t
+    # plot_zeta_rpm.py draws the same folder drop by drop.
+    import subprocess
+    script = pathlib.Path(__file__).resolve().parents[2] / "postproc" / "plot_zeta_rpm.py"
+    p = subprocess.run(["/usr/bin/python3", str(script), str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "2 simulated runs (4 drops)" in p.stdout, p.stdout

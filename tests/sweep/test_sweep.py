@@ -274,14 +274,14 @@ def test_a_drop_sweep_has_the_identified_model(tmp_path):
     p = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "postproc", "plot_zeta_rpm.py"), str(out)],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    assert "2 simulated runs, 8 measured conditions" in p.stdout
+    assert "2 simulated runs (2 drops), 8 measured conditions" in p.stdout
     assert (out / "zeta_vs_rpm.png").stat().st_size > 10000
     # --where keeps one model (or condition) of a sweep; a column the sweep lacks is exit 2, naming it.
     plot = ["/usr/bin/python3", os.path.join(SRC, "postproc", "plot_zeta_rpm.py"), str(out)]
     p = subprocess.run(plot + ["--where", "wheel_test.rpm=131", "--out", str(tmp_path / "one.png")],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    assert "1 simulated runs, 8 measured conditions" in p.stdout
+    assert "1 simulated runs (1 drops), 8 measured conditions" in p.stdout
     p = subprocess.run(plot + ["--where", "carcass.sizing=from_fill"], capture_output=True, text=True)
     assert p.returncode == 2 and "no column 'carcass.sizing'" in p.stderr, p.stderr
 
