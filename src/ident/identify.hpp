@@ -48,6 +48,7 @@ struct EstimatorAgreement {
 };
 inline constexpr double kAgreeZetaRelative = (0.15 + 0.05) / 0.95;
 inline constexpr double kAgreeFdRelative = (0.05 + 0.025) / 0.975;
+
 struct IdentResult {
   std::string file;
   Method method = Method::pia;
