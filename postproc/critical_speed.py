@@ -282,11 +282,8 @@ def drop_estimates(rows):
             key = (r["_fill"], r["_g"])
             groups.setdefault(key, [])
             rpm_of[(key, r["_fr"])] = r["_rpm"]
-            # One point per drop: a plain drop's, or each drop of an ensemble.
-            drops = r["_drops"] if "_drops" in r else [
-                (number(r, "zeta"), number(r, "pia_certified") != 0.0, number(r, "timefit_zeta"),
-                 number(r, "timefit_fn_hz"))]
-            for _, pia_ok, tf_zeta, tf_fn in drops:
+            # One point per drop (read_rows): a plain drop's, or each drop of an ensemble.
+            for _, pia_ok, tf_zeta, tf_fn in r["_drops"]:
                 pia_certified[key] = pia_certified.get(key, 0) + int(pia_ok)
                 # A timefit that did not converge, or lies outside its
                 # certified set, is not a result: left out, and counted.

@@ -174,28 +174,27 @@ EnsembleResult DropEnsemble::execute() {
         r.overrides.clear();
         r.out_dir.clear();
       } else if (start.release_delay_s > 0.0) {
-        if (start.release_delay_s > trunk_delay_s || trunk.empty()) {
-          const double held_from = wall_clock_s();
-          install_stop_handlers();
-          if (!request_.quiet)
-            std::printf("  %s: holding on to %.4g s after the spun-up state (from %.4g s)\n", name.c_str(),
-                        start.release_delay_s, trunk_delay_s);
-          wheel::RollingDrop held(cfg_);
-          state::Reader from(trunk.empty() ? spun.state : trunk, start.source);
-          held.load_state(from);
-          if (!held.hold_to(spun.time_s + start.release_delay_s, [] { return g_stop_requested.load(); })) {
-            status = "interrupted";
-            res.exit_code = kExitInterrupted;
-            break;
-          }
-          state::Writer w;
-          held.save_state(w);
-          trunk = w.take();
-          trunk_delay_s = start.release_delay_s;
-          trunk_wall_s += wall_clock_s() - held_from;
-          spun.state.clear();  // the trunk goes on from here on
-          spun.state.shrink_to_fit();
+        // The delays grow with k, so the trunk is always behind this release.
+        const double held_from = wall_clock_s();
+        install_stop_handlers();
+        if (!request_.quiet)
+          std::printf("  %s: holding on to %.4g s after the spun-up state (from %.4g s)\n", name.c_str(),
+                      start.release_delay_s, trunk_delay_s);
+        wheel::RollingDrop held(cfg_);
+        state::Reader from(trunk.empty() ? spun.state : trunk, start.source);
+        held.load_state(from);
+        if (!held.hold_to(spun.time_s + start.release_delay_s, [] { return g_stop_requested.load(); })) {
+          status = "interrupted";
+          res.exit_code = kExitInterrupted;
+          break;
         }
+        state::Writer w;
+        held.save_state(w);
+        trunk = w.take();
+        trunk_delay_s = start.release_delay_s;
+        trunk_wall_s += wall_clock_s() - held_from;
+        spun.state.clear();  // the trunk goes on from here on
+        spun.state.shrink_to_fit();
         start.spun_up_state = trunk;
         start.held_to_release = true;
       } else {

@@ -30,6 +30,24 @@ ident::IdentResult run(double fn, double z, unsigned seed) {
 // removes the upper half of the mode's peak and the envelope decays at the
 // filter's rate, not the wheel's (PiaBias.FilterEdge documents it).
 bool in_pia_domain(double fn, double z) { return z <= 0.3 && fn * (1 + z) < signal::kDefaultCutoffHz; }
+
+// Each record of the grid inside the PIA's domain, identified: f(fn, zeta,
+// result), with the seeds of the whole grid's order (101, 102, ...). Returns
+// how many.
+template <class F>
+int for_each_pia_domain_record(F&& f) {
+  unsigned seed = 100;
+  int n = 0;
+  for (double z : kZetas) {
+    for (double fn : kFns) {
+      ++seed;
+      if (!in_pia_domain(fn, z)) continue;
+      ++n;
+      f(fn, z, run(fn, z, seed));
+    }
+  }
+  return n;
+}
 }  // namespace
 
 TEST(Certified, TimefitRecoversZetaAndFnOverTheGrid) {
@@ -56,22 +74,14 @@ TEST(Certified, TimefitRecoversZetaAndFnOverTheGrid) {
 
 TEST(Certified, PiaRecoversZetaAndFdInItsDomain) {
   double worst_z = 0, worst_f = 0;
-  unsigned seed = 100;
-  int n = 0;
-  for (double z : kZetas) {
-    for (double fn : kFns) {
-      ++seed;
-      if (!in_pia_domain(fn, z)) continue;
-      ++n;
-      const auto r = run(fn, z, seed);
-      const double fd = fn * std::sqrt(1 - z * z);
-      const double ez = rel(r.pia.params.zeta, z), ef = rel(r.pia.params.fd_hz, fd);
-      worst_z = std::max(worst_z, ez);
-      worst_f = std::max(worst_f, ef);
-      EXPECT_LE(ez, 0.15) << "fn " << fn << " zeta " << z << ": zeta " << r.pia.params.zeta;
-      EXPECT_LE(ef, 0.05) << "fn " << fn << " zeta " << z << ": fd " << r.pia.params.fd_hz << " true " << fd;
-    }
-  }
+  const int n = for_each_pia_domain_record([&](double fn, double z, const ident::IdentResult& r) {
+    const double fd = fn * std::sqrt(1 - z * z);
+    const double ez = rel(r.pia.params.zeta, z), ef = rel(r.pia.params.fd_hz, fd);
+    worst_z = std::max(worst_z, ez);
+    worst_f = std::max(worst_f, ef);
+    EXPECT_LE(ez, 0.15) << "fn " << fn << " zeta " << z << ": zeta " << r.pia.params.zeta;
+    EXPECT_LE(ef, 0.05) << "fn " << fn << " zeta " << z << ": fd " << r.pia.params.fd_hz << " true " << fd;
+  });
   std::printf("pia worst over %d records (zeta <= 0.3, fn (1 + zeta) < 28 Hz): fd %.2f %%, zeta %.2f %%\n", n,
               100 * worst_f, 100 * worst_z);
 }
@@ -178,22 +188,14 @@ TEST(Batch, StatisticsOfRepeatedDrops) {
 // if an estimator leaves its certified error or the rule is wrong), and the
 // PIA stays certified.
 TEST(EstimatorAgreement, TheCertifiedSetAgrees) {
-  unsigned seed = 100;
   double worst_z = 0, worst_f = 0;
-  int n = 0;
-  for (double z : kZetas) {
-    for (double fn : kFns) {
-      ++seed;
-      if (!in_pia_domain(fn, z)) continue;
-      ++n;
-      const auto r = run(fn, z, seed);
-      EXPECT_TRUE(r.agreement.checked) << "fn " << fn << " zeta " << z;
-      EXPECT_TRUE(r.agreement.agree) << "fn " << fn << " zeta " << z << ": " << r.agreement.note;
-      EXPECT_TRUE(r.pia_certified) << "fn " << fn << " zeta " << z << ": " << r.pia_note;
-      worst_z = std::max(worst_z, r.agreement.zeta_relative_difference);
-      worst_f = std::max(worst_f, r.agreement.fd_relative_difference);
-    }
-  }
+  const int n = for_each_pia_domain_record([&](double fn, double z, const ident::IdentResult& r) {
+    EXPECT_TRUE(r.agreement.checked) << "fn " << fn << " zeta " << z;
+    EXPECT_TRUE(r.agreement.agree) << "fn " << fn << " zeta " << z << ": " << r.agreement.note;
+    EXPECT_TRUE(r.pia_certified) << "fn " << fn << " zeta " << z << ": " << r.pia_note;
+    worst_z = std::max(worst_z, r.agreement.zeta_relative_difference);
+    worst_f = std::max(worst_f, r.agreement.fd_relative_difference);
+  });
   std::printf("PIA against timefit over %d certified records: zeta %.1f %% (tolerance %.1f %%), fd %.2f %% (%.1f %%)\n",
               n, 100 * worst_z, 100 * ident::kAgreeZetaRelative, 100 * worst_f, 100 * ident::kAgreeFdRelative);
 }
